@@ -1,0 +1,8 @@
+"""Model data: bodies, joints, points; TOML tables; preset models (DESIGN §2)."""
+
+from .core import JOINT_TYPES, Base, Body, Joint, Model, ModelError, Point, field_error
+from .io import check_keys, model_description, model_from_dict, model_to_dict
+from .presets import uam
+
+__all__ = ["JOINT_TYPES", "Base", "Body", "Joint", "Model", "ModelError", "Point", "field_error",
+           "check_keys", "model_description", "model_from_dict", "model_to_dict", "uam"]

@@ -1,0 +1,235 @@
+"""Kinematics and momentum of the planar tree (DESIGN §3.1–3.2).
+
+Two layers, one implementation: compiled kernels (``*_k``, numba, on the arrays of
+:class:`~aerobalance.model.compiled.CompiledModel`, writing into caller buffers, no
+allocation) that the simulation loop calls every step, and thin Python functions of
+``(model, q, qd)`` on top of them (Pinocchio style) for users and tests.
+
+Conventions: ``q = (x_B, y_B, φ, q_m…)`` (m, m, rad, joint units), ``qd`` likewise with
+``v_b = (ẋ_B, ẏ_B, ω)`` in world axes. The angular momentum is taken about the UAV CoG r_B.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numba import njit
+
+from .model.compiled import PRISMATIC, REVOLUTE, CompiledModel, compile_model
+from .model.core import Model
+
+# --------------------------------------------------------------------------------------
+# compiled kernels
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def frames_k(cm, qb, qm, theta, p, c):
+    """Body angles θ_i (rad), joint-frame origins p_i and CoGs c_i (world, m)."""
+    theta[0] = qb[2]
+    p[0, 0], p[0, 1] = qb[0], qb[1]
+    for i in range(1, cm.parent.shape[0]):
+        par = cm.parent[i]
+        ct, st = math.cos(theta[par]), math.sin(theta[par])
+        ox, oy = cm.origin[i, 0], cm.origin[i, 1]
+        px = p[par, 0] + ct * ox - st * oy
+        py = p[par, 1] + st * ox + ct * oy
+        th = theta[par] + cm.alpha[i]
+        if cm.jtype[i] == REVOLUTE:
+            th += qm[cm.qidx[i]]
+        elif cm.jtype[i] == PRISMATIC:
+            s = qm[cm.qidx[i]]
+            px += math.cos(th) * s
+            py += math.sin(th) * s
+        theta[i] = th
+        p[i, 0], p[i, 1] = px, py
+    for i in range(cm.parent.shape[0]):
+        ct, st = math.cos(theta[i]), math.sin(theta[i])
+        c[i, 0] = p[i, 0] + ct * cm.com[i, 0] - st * cm.com[i, 1]
+        c[i, 1] = p[i, 1] + st * cm.com[i, 0] + ct * cm.com[i, 1]
+
+
+@njit(cache=True)
+def body_point_k(theta, p, body, local, out):
+    """World position of a point given in a body's frame."""
+    ct, st = math.cos(theta[body]), math.sin(theta[body])
+    out[0] = p[body, 0] + ct * local[0] - st * local[1]
+    out[1] = p[body, 1] + st * local[0] + ct * local[1]
+
+
+@njit(cache=True)
+def point_jacobian_k(cm, theta, p, body, rx, ry, J):
+    """J (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (DESIGN §3.1)."""
+    J[:, :] = 0.0
+    for j in range(1, cm.parent.shape[0]):
+        if cm.ancestor[body, j] == 0 or cm.qidx[j] < 0:
+            continue
+        k = cm.qidx[j]
+        if cm.jtype[j] == REVOLUTE:
+            J[0, k] = -(ry - p[j, 1])
+            J[1, k] = rx - p[j, 0]
+        else:
+            J[0, k] = math.cos(theta[j])
+            J[1, k] = math.sin(theta[j])
+
+
+@njit(cache=True)
+def cog_jacobians_k(cm, theta, p, c, Jc, Jt):
+    """CoG Jacobians Jc[i] (2 × n) and angle Jacobians Jt[i] (n) w.r.t. q_m of every body."""
+    Jt[:, :] = 0.0
+    for i in range(cm.parent.shape[0]):
+        point_jacobian_k(cm, theta, p, i, c[i, 0], c[i, 1], Jc[i])
+        for j in range(1, cm.parent.shape[0]):
+            if cm.ancestor[i, j] == 1 and cm.jtype[j] == REVOLUTE:
+                Jt[i, cm.qidx[j]] = 1.0
+
+
+@njit(cache=True)
+def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
+    """Momentum matrix of the bodies in ``mask`` about r_B: L_S = Hb v_b + Hm q̇_m (DESIGN §3.1).
+
+    Hb = [[M, 0, −M d_y], [0, M, M d_x], [−M d_y, M d_x, I_B]] with M, d, I_B of the set;
+    Hm columns: Σ m_i ∂c_i/∂q and Σ [I_i ∂θ_i/∂q + m_i (c_i − r_B) × ∂c_i/∂q].
+    """
+    n = Hm.shape[1]
+    msum = 0.0
+    mdx = 0.0
+    mdy = 0.0
+    ib = 0.0
+    Hm[:, :] = 0.0
+    for i in range(cm.parent.shape[0]):
+        if mask[i] == 0:
+            continue
+        m = cm.mass[i]
+        dx = c[i, 0] - rb[0]
+        dy = c[i, 1] - rb[1]
+        msum += m
+        mdx += m * dx
+        mdy += m * dy
+        ib += cm.inertia[i] + m * (dx * dx + dy * dy)
+        for k in range(n):
+            Hm[0, k] += m * Jc[i, 0, k]
+            Hm[1, k] += m * Jc[i, 1, k]
+            Hm[2, k] += cm.inertia[i] * Jt[i, k] + m * (dx * Jc[i, 1, k] - dy * Jc[i, 0, k])
+    Hb[0, 0] = msum
+    Hb[0, 1] = 0.0
+    Hb[0, 2] = -mdy
+    Hb[1, 0] = 0.0
+    Hb[1, 1] = msum
+    Hb[1, 2] = mdx
+    Hb[2, 0] = -mdy
+    Hb[2, 1] = mdx
+    Hb[2, 2] = ib
+    return msum
+
+
+@njit(cache=True)
+def solve3_k(A, b, x):
+    """x = A⁻¹ b for a 3 × 3 A (Cramer; H_b is symmetric positive definite)."""
+    a00, a01, a02 = A[0, 0], A[0, 1], A[0, 2]
+    a10, a11, a12 = A[1, 0], A[1, 1], A[1, 2]
+    a20, a21, a22 = A[2, 0], A[2, 1], A[2, 2]
+    c00 = a11 * a22 - a12 * a21
+    c01 = a12 * a20 - a10 * a22
+    c02 = a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    inv = 1.0 / det
+    b0, b1, b2 = b[0], b[1], b[2]
+    x[0] = (c00 * b0 + (a02 * a21 - a01 * a22) * b1 + (a01 * a12 - a02 * a11) * b2) * inv
+    x[1] = (c01 * b0 + (a00 * a22 - a02 * a20) * b1 + (a02 * a10 - a00 * a12) * b2) * inv
+    x[2] = (c02 * b0 + (a01 * a20 - a00 * a21) * b1 + (a00 * a11 - a01 * a10) * b2) * inv
+
+
+# --------------------------------------------------------------------------------------
+# Python API: functions of (model, q, qd)
+# --------------------------------------------------------------------------------------
+
+
+@lru_cache(maxsize=64)
+def compiled(model: Model) -> CompiledModel:
+    """The model's flat arrays, compiled once per model."""
+    return compile_model(model)
+
+
+def _split(model: Model, q):
+    q = np.asarray(q, dtype=float)
+    if q.shape != (3 + model.n_joints,):
+        raise ValueError(f"q: must have length 3 + n_joints = {3 + model.n_joints}, got shape {q.shape}")
+    return q[:3].copy(), q[3:].copy()
+
+
+def frames(model: Model, q):
+    """(θ, p, c): body angles (rad), joint-frame origins and CoGs (world, m), UAV first."""
+    cm = compiled(model)
+    qb, qm = _split(model, q)
+    nb = model.n_bodies
+    theta, p, c = np.zeros(nb), np.zeros((nb, 2)), np.zeros((nb, 2))
+    frames_k(cm, qb, qm, theta, p, c)
+    return theta, p, c
+
+
+def point_position(model: Model, q, body: str, local=(0.0, 0.0)) -> np.ndarray:
+    """World position (m) of a point given in ``body``'s frame."""
+    theta, p, _ = frames(model, q)
+    out = np.zeros(2)
+    body_point_k(theta, p, model.body_index(body), np.asarray(local, float), out)
+    return out
+
+
+def point_jacobian(model: Model, q, body: str, local=(0.0, 0.0)) -> np.ndarray:
+    """Full Jacobian (2 × (3+n)) [J_b | J_m] of a body point: ṙ = J q̇ (DESIGN §3.1)."""
+    cm = compiled(model)
+    theta, p, _ = frames(model, q)
+    bi = model.body_index(body)
+    r = np.zeros(2)
+    body_point_k(theta, p, bi, np.asarray(local, float), r)
+    J = np.zeros((2, 3 + model.n_joints))
+    J[0, 0] = J[1, 1] = 1.0
+    J[0, 2] = -(r[1] - q[1])
+    J[1, 2] = r[0] - q[0]
+    Jm = np.zeros((2, model.n_joints))
+    point_jacobian_k(cm, theta, p, bi, r[0], r[1], Jm)
+    J[:, 3:] = Jm
+    return J
+
+
+def momentum_matrix(model: Model, q, bodies=None) -> np.ndarray:
+    """H = [H_b | H_m] (3 × (3+n)) about the UAV CoG; ``bodies`` restricts the sum to a set."""
+    cm = compiled(model)
+    theta, p, c = frames(model, q)
+    nb, n = model.n_bodies, model.n_joints
+    Jc, Jt = np.zeros((nb, 2, n)), np.zeros((nb, n))
+    cog_jacobians_k(cm, theta, p, c, Jc, Jt)
+    mask = np.ones(nb, np.int64)
+    if bodies is not None:
+        from .model.compiled import body_mask
+        mask = body_mask(model, bodies)
+    Hb, Hm = np.zeros((3, 3)), np.zeros((3, n))
+    momentum_matrix_k(cm, mask, p[0], c, Jc, Jt, Hb, Hm)
+    return np.hstack([Hb, Hm])
+
+
+def momentum(model: Model, q, qd, bodies=None) -> np.ndarray:
+    """L = (P_x, P_y, K) in kg·m/s and kg·m²/s; K about the UAV CoG."""
+    return momentum_matrix(model, q, bodies) @ np.asarray(qd, float)
+
+
+def system_cog(model: Model, q, bodies=None) -> np.ndarray:
+    """CoG (world, m) of the whole system or of the named bodies."""
+    _, _, c = frames(model, q)
+    cm = compiled(model)
+    idx = range(model.n_bodies) if bodies is None else [model.body_index(b) for b in bodies]
+    m = np.array([cm.mass[i] for i in idx])
+    return (m[:, None] * c[list(idx)]).sum(0) / m.sum()
+
+
+def generalized_jacobian(model: Model, q, L, body: str, local=(0.0, 0.0)):
+    """(J*, p₀) with v_e = J* q̇_m + p₀ at momentum L (DESIGN §3.2, Umetani–Yoshida)."""
+    H = momentum_matrix(model, q)
+    J = point_jacobian(model, q, body, local)
+    Hb_inv = np.linalg.inv(H[:, :3])
+    Jstar = J[:, 3:] - J[:, :3] @ Hb_inv @ H[:, 3:]
+    p0 = J[:, :3] @ Hb_inv @ np.asarray(L, float)
+    return Jstar, p0

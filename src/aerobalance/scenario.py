@@ -1,0 +1,315 @@
+"""Scenario: model + balancing laws + trajectory + controller + solver + options (DESIGN §6).
+
+Frozen data with a strict TOML round trip: every key is known, every error names its field.
+A scenario written by a run (``scenario.toml``) runs again to the same time series, bit for bit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import tomli_w
+
+from .balancing import BalancingLaw, law_from_dict
+from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
+from .trajectories import FigureEight, Trajectory, trajectory_from_dict
+
+
+@dataclass(frozen=True)
+class PID:
+    """Gains of one PID loop: kp, kd, ki in SI (N/m, N·s/m, N/(m·s) or N·m/rad, …)."""
+
+    kp: float
+    kd: float
+    ki: float
+
+
+@dataclass(frozen=True)
+class Controller:
+    """UAV control (DESIGN §3.9, study Table 1.2): altitude → U1, roll → U2; x uncontrolled.
+
+    ``feedforward`` adds the hover thrust M g (total mass, payload excluded) to U1; the study
+    does not write it, but without it the UAM falls at t = 0.
+    """
+
+    altitude: PID = PID(37.0, 18.0, 8.0)
+    roll: PID = PID(40.0, 3.0, 35.0)
+    feedforward: bool = True
+
+
+SOLVERS = ("exact", "weighted-min-norm", "damped-least-squares")
+
+
+@dataclass(frozen=True)
+class Solver:
+    """How the task stack A q̇ = b is solved (DESIGN §3.4).
+
+    Parameters
+    ----------
+    method : {'exact', 'weighted-min-norm', 'damped-least-squares'}
+    damping : float
+        λ of damped least squares (units of the rows).
+    weights : tuple of float
+        Diagonal of W for the weighted minimum norm (one per joint; empty = identity).
+    nullspace_gain : float
+        k₀ (1/s) of the secondary objective that minimises the horizontal offset of the ``cog``
+        bodies' CoG from the UAV CoG in the null space of the rows (thesis ref. [26]); 0 = off.
+    """
+
+    method: str = "exact"
+    damping: float = 0.0
+    weights: tuple[float, ...] = ()
+    nullspace_gain: float = 0.0
+
+
+@dataclass(frozen=True)
+class Start:
+    """The balanced start (DESIGN §4, §9 D3): UAV at rest at the origin, φ = 0.
+
+    ``ee`` is the end-effector start point from the UAV CoG (m, world axes); ``guess`` seeds the
+    solver (picks the elbow branch); ``fixed`` pins joints (the free parameters of a redundant
+    start). Values are rad or m, by joint type.
+    """
+
+    ee: tuple[float, float] = (0.15, -0.30)
+    guess: tuple[tuple[str, float], ...] = ()
+    fixed: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class Stops:
+    """What ends a run early (DESIGN §7, §9). ``None`` switches a criterion off.
+
+    crash_drop : m of altitude lost that counts as a crash.
+    condition_limit : condition-number threshold of the task matrix (cause ``singular``).
+    joint_limits, velocity_limits : stop at the model's joint limits (the workspace scans).
+    uav_translation : m of horizontal UAV travel that stops the run (workspace scans: 0.02).
+    ee_error : m of end-effector tracking error that stops the run.
+    """
+
+    crash_drop: float = 0.5
+    condition_limit: float = 1e6
+    joint_limits: bool = False
+    velocity_limits: bool = False
+    uav_translation: float | None = None
+    ee_error: float | None = None
+
+
+@dataclass(frozen=True)
+class BodySets:
+    """The three body sets of DESIGN §9 D10 (names): static laws, dynamic laws, zero torque."""
+
+    cog: tuple[str, ...] = ()
+    torque: tuple[str, ...] = ()
+    zrt: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Payload:
+    """A payload picked at ``grasp_time`` (DESIGN §3.8): mass kg, contact stiffness N/m."""
+
+    mass: float = 0.5
+    stiffness: float = 1000.0
+    grasp_time: float = 8.5
+    point: str = "ee"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Everything one run needs. ``duration`` None runs the trajectory's own duration (s)."""
+
+    name: str
+    model: Model
+    laws: tuple[BalancingLaw, ...] = ()
+    trajectory: Trajectory = field(default_factory=FigureEight)
+    controller: Controller = Controller()
+    solver: Solver = Solver()
+    start: Start = Start()
+    stops: Stops = Stops()
+    bodies: BodySets = BodySets()
+    payload: Payload | None = None
+    dt: float = 1e-3
+    duration: float | None = None
+    tracking_gain: float = 0.0
+    ee_point: str = "ee"
+    description: str = ""
+
+    def __post_init__(self):
+        if not (isinstance(self.dt, (int, float)) and 0 < self.dt <= 0.1):
+            raise field_error("dt", "in (0, 0.1] s", self.dt)
+        if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
+            raise field_error("duration", "> 0 s", self.duration)
+        if self.solver.method not in SOLVERS:
+            raise field_error("solver.method", f"one of {', '.join(SOLVERS)}", self.solver.method)
+        if self.solver.damping < 0:
+            raise field_error("solver.damping", ">= 0", self.solver.damping)
+        if self.solver.weights and (len(self.solver.weights) != self.model.n_joints or min(self.solver.weights) <= 0):
+            raise field_error("solver.weights", f"{self.model.n_joints} positive numbers (one per joint)", self.solver.weights)
+        self.model.point(self.ee_point)
+        object.__setattr__(self, "bodies", resolved_sets(self.model, self.bodies, self.ee_point))
+        for key in ("cog", "torque", "zrt"):
+            for b in getattr(self.bodies, key):
+                if b == self.model.base.name:
+                    raise field_error(f"bodies.{key}", "bodies other than the UAV", b)
+                self.model.body(b)
+        for j, _ in self.start.guess + self.start.fixed:
+            self.model.joint_index(j)
+        sets = SetTable(self.model, self.bodies)
+        for law in self.laws:
+            law.validate(self.model, sets)
+
+    @property
+    def run_duration(self) -> float:
+        return float(self.duration if self.duration is not None else self.trajectory.duration)
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.run_duration / self.dt))
+
+    def replace(self, **changes) -> "Scenario":
+        return replace(self, **changes)
+
+    # --- TOML ---------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        d = {"name": self.name, "description": self.description, "dt": self.dt,
+             "tracking_gain": self.tracking_gain, "ee_point": self.ee_point}
+        if self.duration is not None:
+            d["duration"] = self.duration
+        d["model"] = model_to_dict(self.model)
+        d["laws"] = [law.to_dict() for law in self.laws]
+        d["trajectory"] = self.trajectory.to_dict()
+        d["controller"] = {"feedforward": self.controller.feedforward,
+                           "altitude": dataclasses.asdict(self.controller.altitude),
+                           "roll": dataclasses.asdict(self.controller.roll)}
+        d["solver"] = {**dataclasses.asdict(self.solver), "weights": list(self.solver.weights)}
+        d["start"] = {"ee": list(self.start.ee), "guess": dict(self.start.guess), "fixed": dict(self.start.fixed)}
+        d["stops"] = {k: v for k, v in dataclasses.asdict(self.stops).items() if v is not None}
+        d["bodies"] = {k: list(v) for k, v in dataclasses.asdict(self.bodies).items()}
+        if self.payload is not None:
+            d["payload"] = dataclasses.asdict(self.payload)
+        return d
+
+    def to_toml(self) -> str:
+        return tomli_w.dumps(self.to_dict())
+
+    def save(self, path) -> None:
+        Path(path).write_text(self.to_toml())
+
+    def hash(self) -> str:
+        """SHA-256 (first 16 hex digits) of the resolved scenario."""
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+
+_SCENARIO_KEYS = {"name", "description", "dt", "duration", "tracking_gain", "ee_point", "model", "laws",
+                  "trajectory", "controller", "solver", "start", "stops", "bodies", "payload"}
+
+
+def _dataclass_from(cls, d, path):
+    names = {f.name for f in dataclasses.fields(cls)}
+    check_keys(path, d, names)
+    try:
+        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
+    except TypeError as exc:
+        raise field_error(path, "a complete table", str(exc)) from None
+
+
+def scenario_from_dict(d: dict) -> Scenario:
+    """Build a :class:`Scenario` from its TOML table, checking every key."""
+    check_keys("scenario", d, _SCENARIO_KEYS)
+    if "model" not in d:
+        raise field_error("model", "a [model] table", None)
+    ctrl = d.get("controller", {})
+    check_keys("controller", ctrl, {"altitude", "roll", "feedforward"})
+    controller = Controller(
+        altitude=_dataclass_from(PID, ctrl.get("altitude", dataclasses.asdict(Controller.altitude)), "controller.altitude"),
+        roll=_dataclass_from(PID, ctrl.get("roll", dataclasses.asdict(Controller.roll)), "controller.roll"),
+        feedforward=ctrl.get("feedforward", True))
+    start_d = d.get("start", {})
+    check_keys("start", start_d, {"ee", "guess", "fixed"})
+    start = Start(ee=tuple(start_d.get("ee", Start.ee)),
+                  guess=tuple(start_d.get("guess", {}).items()),
+                  fixed=tuple(start_d.get("fixed", {}).items()))
+    laws = d.get("laws", [])
+    if not isinstance(laws, list):
+        raise field_error("laws", "an array of tables [[laws]]", laws)
+    return Scenario(
+        name=d.get("name", "scenario"),
+        description=d.get("description", ""),
+        model=model_from_dict(d["model"]),
+        laws=tuple(law_from_dict(x, f"laws[{i}]") for i, x in enumerate(laws)),
+        trajectory=trajectory_from_dict(d.get("trajectory", {"type": "figure-eight"})),
+        controller=controller,
+        solver=_dataclass_from(Solver, d.get("solver", {}), "solver"),
+        start=start,
+        stops=_dataclass_from(Stops, d.get("stops", {}), "stops"),
+        bodies=_dataclass_from(BodySets, d.get("bodies", {}), "bodies"),
+        payload=_dataclass_from(Payload, d["payload"], "payload") if "payload" in d else None,
+        dt=d.get("dt", 1e-3),
+        duration=d.get("duration"),
+        tracking_gain=d.get("tracking_gain", 0.0),
+        ee_point=d.get("ee_point", "ee"),
+    )
+
+
+def load(path) -> Scenario:
+    """Read a scenario TOML file."""
+    try:
+        d = tomllib.loads(Path(path).read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise field_error(str(path), "valid TOML", str(exc)) from None
+    return scenario_from_dict(d)
+
+
+def loads(text: str) -> Scenario:
+    return scenario_from_dict(tomllib.loads(text))
+
+
+# --- body sets ----------------------------------------------------------------------------------
+
+
+def arm_chain(model: Model, point: str) -> tuple[str, ...]:
+    """The arm links from joint 1 to the end-effector: the point's body and its revolute-joined
+    ancestors up to the first body hung from the UAV or from a prismatic body."""
+    chain = []
+    body = model.body(model.point(point).body)
+    while True:
+        chain.append(body.name)
+        if body.parent == model.base.name or model.body(body.parent).joint.type == "prismatic":
+            break
+        body = model.body(body.parent)
+    return tuple(reversed(chain))
+
+
+def resolved_sets(model: Model, sets: BodySets, point: str) -> BodySets:
+    """Fill empty sets with their defaults (DESIGN §9 D10)."""
+    cog = sets.cog or arm_chain(model, point)
+    torque = sets.torque or cog
+    fixed = set(model.rigidly_fixed_to_base())
+    zrt = sets.zrt or tuple(b.name for b in model.bodies if b.name not in fixed)
+    return BodySets(tuple(cog), tuple(torque), tuple(zrt))
+
+
+class SetTable:
+    """Body sets by name or by explicit tuple, numbered as rows of the kernel's mask matrix."""
+
+    def __init__(self, model: Model, sets: BodySets):
+        self.model = model
+        self.sets = sets
+        self.keys: list[tuple[str, ...]] = []
+
+    def names(self, key) -> tuple[str, ...]:
+        return getattr(self.sets, key) if isinstance(key, str) else tuple(key)
+
+    def index(self, key) -> int:
+        names = self.names(key)
+        if names not in self.keys:
+            self.keys.append(names)
+        return self.keys.index(names)
+
+

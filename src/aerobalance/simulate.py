@@ -1,0 +1,182 @@
+"""``simulate(scenario) -> Result``: the one entry point (scipy ``solve_ivp`` style).
+
+The scenario is compiled once into arrays (:func:`compile_scenario`), its balanced start is
+solved (:func:`solve_start`), and the compiled loop :func:`aerobalance.kernel.run_k` runs
+every step. A run that meets a non-finite value, a singular task matrix, a crash or a stop
+criterion ends with that named cause and keeps its data up to there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from . import kernel as K
+from . import kinematics as kin
+from .balancing.base import ROW_EE
+from .balancing.laws import gravity_moment
+from .model.compiled import body_mask
+from .model.core import ModelError
+from .results import Result
+from .scenario import Scenario, SetTable
+
+
+@dataclass(frozen=True)
+class CompiledScenario:
+    """Everything the kernel reads, as arrays (see :func:`aerobalance.kernel.run_k`)."""
+
+    cm: object
+    tasks_i: np.ndarray
+    tasks_f: np.ndarray
+    sets: np.ndarray
+    ipar: np.ndarray
+    par: np.ndarray
+    winv: np.ndarray
+    qlo: np.ndarray
+    qhi: np.ndarray
+    vlim: np.ndarray
+    traj_pos: np.ndarray
+    traj_vel: np.ndarray
+    qb0: np.ndarray
+    qm0: np.ndarray
+
+
+def solve_start(scenario: Scenario) -> np.ndarray:
+    """The balanced start q₀ = (0, 0, 0, q_m) (DESIGN §4, §9 D3).
+
+    The end-effector at ``start.ee`` from the UAV CoG and every law's start equations, solved
+    together (scipy least squares from ``start.guess``); ``start.fixed`` pins joints.
+    """
+    model = scenario.model
+    sets = SetTable(model, scenario.bodies)
+    point = model.point(scenario.ee_point)
+    guess = np.zeros(model.n_joints)
+    for name, value in scenario.start.guess:
+        guess[model.joint_index(name)] = value
+    fixed = {model.joint_index(name): value for name, value in scenario.start.fixed}
+    free = [i for i in range(model.n_joints) if i not in fixed]
+    ee = np.asarray(scenario.start.ee, float)
+
+    def full(x):
+        qm = guess.copy()
+        qm[free] = x
+        for i, v in fixed.items():
+            qm[i] = v
+        return np.concatenate([[0.0, 0.0, 0.0], qm])
+
+    def residuals(x):
+        q = full(x)
+        res = list(kin.point_position(model, q, point.body, point.position) - ee)
+        for law in scenario.laws:
+            res += law.start_residuals(model, q, sets)
+        return np.asarray(res)
+
+    # Levenberg–Marquardt needs a square or over-determined system; a redundant start uses trf
+    method = "lm" if len(residuals(guess[free])) >= len(free) else "trf"
+    sol = least_squares(residuals, guess[free], xtol=1e-15, ftol=1e-15, gtol=1e-15, method=method)
+    worst = np.abs(residuals(sol.x)).max()
+    if worst > 1e-9:
+        raise ModelError(f"start: no balanced start reaches ee = {tuple(ee)} m (residual {worst:.2e}); "
+                         "change start.ee, start.guess or start.fixed")
+    return full(sol.x)
+
+
+def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None) -> CompiledScenario:
+    """Compile a scenario into the kernel's arrays (the trajectory sampled on the time grid)."""
+    model = scenario.model
+    if q0 is None:
+        q0 = solve_start(scenario)
+    cm = kin.compiled(model)
+    sets = SetTable(model, scenario.bodies)
+    rows_i = [[ROW_EE, model.body_index(model.point(scenario.ee_point).body)]]
+    rows_f = [[]]
+    for law in scenario.laws:
+        ints, floats = law.compile(model, sets)
+        rows_i.append(ints)
+        rows_f.append(floats)
+    report = sets.index("torque")
+    ns_set = sets.index("cog") if scenario.solver.nullspace_gain else -1
+    tasks_i = np.zeros((len(rows_i), 6), np.int64)
+    tasks_f = np.zeros((len(rows_f), 6))
+    for t, (ri, rf) in enumerate(zip(rows_i, rows_f)):
+        tasks_i[t, :len(ri)] = ri
+        tasks_f[t, :len(rf)] = rf
+    masks = np.array([body_mask(model, names) for names in sets.keys], np.int64)
+    n_rows = sum(law.n_rows for law in scenario.laws) + 2
+    if scenario.solver.method == "exact" and n_rows != model.n_joints:
+        raise ModelError(f"solver.method: 'exact' needs as many task rows as joints ({model.n_joints}), "
+                         f"got {n_rows}; use 'weighted-min-norm' or 'damped-least-squares'")
+    if n_rows > model.n_joints:
+        raise ModelError(f"laws: {n_rows} task rows for {model.n_joints} joints; remove a law")
+
+    n_steps = scenario.n_steps
+    t = np.arange(n_steps + 1) * scenario.dt
+    offset, vel, _ = scenario.trajectory.sample(t)
+    point = model.point(scenario.ee_point)
+    ee0 = kin.point_position(model, q0, point.body, point.position)
+    ctrl = scenario.controller
+    stops = scenario.stops
+    par = np.zeros(K.N_PAR)
+    par[K.P_DT] = scenario.dt
+    par[[K.P_KPY, K.P_KDY, K.P_KIY]] = ctrl.altitude.kp, ctrl.altitude.kd, ctrl.altitude.ki
+    par[[K.P_KPR, K.P_KDR, K.P_KIR]] = ctrl.roll.kp, ctrl.roll.kd, ctrl.roll.ki
+    par[K.P_FF_MASS] = model.total_mass if ctrl.feedforward else 0.0
+    par[K.P_DAMPING] = scenario.solver.damping
+    par[K.P_NS_GAIN] = scenario.solver.nullspace_gain
+    par[K.P_CRASH] = stops.crash_drop
+    par[K.P_COND] = stops.condition_limit
+    par[K.P_UAV_X] = stops.uav_translation or 0.0
+    par[K.P_EE_ERR] = stops.ee_error or 0.0
+    par[K.P_TRACK_GAIN] = scenario.tracking_gain
+    par[K.P_EE_LX], par[K.P_EE_LY] = point.position
+    # DESIGN §9 D3: preload the roll integrator with the static moment the laws leave
+    left = gravity_moment(model, q0, [b.name for b in model.bodies])
+    left -= sum(law.cancelled_static_moment(model, q0, sets) for law in scenario.laws)
+    par[K.P_IPHI0] = left / ctrl.roll.ki if ctrl.roll.ki else 0.0
+    ipar = np.zeros(K.N_IPAR, np.int64)
+    ipar[K.I_NSTEPS] = n_steps
+    ipar[K.I_SOLVER] = K.SOLVER_CODES[scenario.solver.method]
+    ipar[K.I_EE_BODY] = model.body_index(point.body)
+    ipar[K.I_REPORT_SET] = report
+    ipar[K.I_NS_SET] = ns_set
+    ipar[K.I_JOINT_LIMITS] = int(stops.joint_limits)
+    ipar[K.I_VEL_LIMITS] = int(stops.velocity_limits)
+    if scenario.payload is not None:
+        pay = scenario.payload
+        ipar[K.I_PAY_ON] = 1
+        ipar[K.I_GRASP_STEP] = int(round(pay.grasp_time / scenario.dt))
+        par[K.P_PAY_MASS] = pay.mass
+        par[K.P_PAY_K] = pay.stiffness
+        # free height: the payload rests in equilibrium at the desired grasp point (DESIGN §3.8)
+        y_grasp = ee0[1] + offset[min(ipar[K.I_GRASP_STEP], n_steps), 1]
+        par[K.P_PAY_YS] = y_grasp + pay.mass * model.gravity / pay.stiffness
+    weights = np.asarray(scenario.solver.weights or np.ones(model.n_joints), float)
+    lo = np.full(model.n_joints, -np.inf)
+    hi = np.full(model.n_joints, np.inf)
+    vlim = np.full(model.n_joints, np.inf)
+    for i, body in enumerate(model.moving_bodies):
+        if body.joint.position_limits:
+            lo[i], hi[i] = body.joint.position_limits
+        if body.joint.velocity_limit:
+            vlim[i] = body.joint.velocity_limit
+    return CompiledScenario(cm, tasks_i, tasks_f, masks, ipar, par, 1.0 / weights, lo, hi, vlim,
+                            ee0 + offset, vel, q0[:3].copy(), q0[3:].copy())
+
+
+def run_compiled(cs: CompiledScenario):
+    """Run the kernel on a compiled scenario: (log array, rows, cause code, detail, cond)."""
+    n = cs.cm.n_joints
+    out = np.zeros((cs.ipar[K.I_NSTEPS] + 1, K.NCOL + 4 * n))
+    logged, cause, detail, cond = K.run_k(cs.cm, cs.tasks_i, cs.tasks_f, cs.sets, cs.ipar, cs.par, cs.winv,
+                                          cs.qlo, cs.qhi, cs.vlim, cs.traj_pos, cs.traj_vel, cs.qb0, cs.qm0, out)
+    return out[:logged], cause, detail, cond
+
+
+def simulate(scenario: Scenario) -> Result:
+    """Simulate a scenario with the compiled loop (DESIGN §3.10) and return its :class:`Result`."""
+    q0 = solve_start(scenario)
+    cs = compile_scenario(scenario, q0)
+    data, cause, detail, cond = run_compiled(cs)
+    return Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond)

@@ -130,3 +130,7 @@ def trajectory_from_dict(d: dict) -> Trajectory:
         return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items() if k != "type"})
     except TypeError as exc:
         raise ModelError(f"trajectory: {exc}") from None
+
+
+# trajectory modules register themselves on import
+from . import line, picking  # noqa: E402,F401

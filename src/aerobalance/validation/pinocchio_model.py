@@ -32,6 +32,9 @@ class PinocchioModel(NamedTuple):
     model: pin.Model
     body_frames: dict[str, int]
     point_frames: dict[str, int]
+    idx: np.ndarray
+    """int (3 + n_joints,): Pinocchio's index of each of our coordinates, ``q_pin[idx] = q``
+    and ``v_pin[idx] = qd``; the identity when the model lists its bodies depth first."""
 
 
 def _placement(origin, angle: float) -> pin.SE3:
@@ -69,7 +72,11 @@ def to_pinocchio(model: Model) -> PinocchioModel:
     pm.appendBodyToJoint(jr, _inertia(model.base.mass, model.base.inertia, (0.0, 0.0)), eye)
     # each body: (joint carrying it, its frame's placement in that joint's frame, frame id)
     where = {b: (jr, eye, pm.addBodyFrame(b, jr, eye, 0))}
-    for body in model.bodies:
+    # Pinocchio needs every subtree's dofs contiguous: add the bodies depth first
+    stack = list(reversed(model.children(b)))
+    while stack:
+        body = stack.pop()
+        stack.extend(reversed(model.children(body.name)))
         pj, pplace, pframe = where[body.parent]
         place = pplace * _placement(body.joint.origin, body.joint.angle)
         inertia = _inertia(body.mass, body.inertia, body.com)
@@ -87,8 +94,7 @@ def to_pinocchio(model: Model) -> PinocchioModel:
         local = place * pin.SE3(np.eye(3), np.array([p.position[0], p.position[1], 0.0]))
         points[p.name] = pm.addFrame(pin.Frame(p.name, jid, frame, local, pin.FrameType.OP_FRAME),
                                      False)
-    # our q order is the order joints were added: check Pinocchio kept it
-    expected = list(range(3 + model.n_joints))
-    assert [pm.idx_qs[j] for j in range(1, pm.njoints)] == expected == \
-        [pm.idx_vs[j] for j in range(1, pm.njoints)]
-    return PinocchioModel(pm, {k: v[2] for k, v in where.items()}, points)
+    joints = [pm.getJointId(n) for n in (f"{b}_x", f"{b}_y", f"{b}_roll") + model.joint_names]
+    idx = np.array([pm.idx_qs[j] for j in joints], dtype=np.int64)
+    assert np.array_equal(idx, [pm.idx_vs[j] for j in joints])  # one dof per joint
+    return PinocchioModel(pm, {k: v[2] for k, v in where.items()}, points, idx)

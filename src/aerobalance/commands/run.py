@@ -1,0 +1,40 @@
+"""``aerobalance run`` and ``aerobalance list``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import scenario_arg
+
+
+def add(sub):
+    p = sub.add_parser("run", help="simulate a preset or a scenario file")
+    p.add_argument("scenario", help="preset name or scenario .toml")
+    p.add_argument("--out", default=None, help="output folder (default out/<name>)")
+    p.add_argument("--duration", type=float, default=None, help="figure-eight period / run length, s")
+    p.add_argument("--format", default="csv", help="comma-separated: csv,npz,mat")
+    p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p.set_defaults(func=run)
+    q = sub.add_parser("list", help="list the presets")
+    q.set_defaults(func=list_presets)
+
+
+def run(args) -> int:
+    from ..simulate import simulate
+    scenario = scenario_arg(args.scenario, args.duration)
+    formats = tuple(f.strip() for f in args.format.split(",") if f.strip())
+    result = simulate(scenario)
+    out = Path(args.out or Path("out") / scenario.name)
+    result.save(out, formats)
+    if not args.no_plots:
+        result.plot(out)
+    print(result.line())
+    print(f"wrote {out}/")
+    return 0 if result.termination == "completed" else 1
+
+
+def list_presets(args) -> int:
+    from ..presets import PRESETS
+    for name, (section, description, _) in PRESETS.items():
+        print(f"{name:26s} §{section:4s} {description}")
+    return 0

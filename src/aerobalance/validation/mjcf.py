@@ -173,7 +173,7 @@ def to_mujoco(model: Model, timestep: float = 5e-4, integrator: str = "RK4") -> 
     return mujoco.MjModel.from_xml_string(to_mjcf(model, timestep, integrator))
 
 
-def joint_qpos_indices(model: Model, mj_model: mujoco.MjModel) -> np.ndarray:
+def joint_qpos_indices(model: Model, mj_model: mujoco.MjModel | None = None) -> np.ndarray:
     """MuJoCo addresses of our coordinates: ``qpos[idx] = q`` and ``qvel[idx] = qd``.
 
     Every joint has one degree of freedom, so a coordinate's ``qpos`` and ``qvel`` addresses
@@ -182,14 +182,16 @@ def joint_qpos_indices(model: Model, mj_model: mujoco.MjModel) -> np.ndarray:
     Parameters
     ----------
     model : Model
-    mj_model : mujoco.MjModel
-        Compiled from ``to_mjcf(model)``.
+    mj_model : mujoco.MjModel, optional
+        Compiled from ``to_mjcf(model)``; compiled here if not given.
 
     Returns
     -------
     int array (3 + n_joints,)
     """
     names = coordinate_names(model)
+    if mj_model is None:
+        mj_model = to_mujoco(model)
     if mj_model.nq != len(names) or mj_model.nv != len(names):
         raise ValueError(f"mj_model: must have nq = nv = {len(names)} (from to_mjcf(model)), "
                          f"got nq = {mj_model.nq}, nv = {mj_model.nv}")

@@ -1,0 +1,47 @@
+"""``aerobalance bench``: µs per simulated step per preset, with MuJoCo's rollout of the same model."""
+
+from __future__ import annotations
+
+
+def add(sub):
+    p = sub.add_parser("bench", help="µs per simulated step, ours and MuJoCo's (Euler, RK4), as ratios")
+    p.add_argument("presets", nargs="*", help="presets (default: all)")
+    p.add_argument("--duration", type=float, default=19.0, help="figure-eight period, s")
+    p.add_argument("--repeat", type=int, default=5, help="timed repetitions (the best counts)")
+    p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rollouts")
+    p.set_defaults(func=bench)
+
+
+def bench(args) -> int:
+    import time
+
+    import numpy as np
+
+    from ..bench import base_and_joint_forces, time_scenario
+    from ..presets import preset, preset_names
+    names = args.presets or preset_names()
+    if args.repeat < 1:
+        raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
+    t0 = time.perf_counter()
+    time_scenario(preset(names[0], duration=args.duration), repeat=1)
+    print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")
+    header = f"{'preset':26s} {'steps':>6s} {'first s':>8s} {'us/step':>8s}"
+    if not args.no_mujoco:
+        from ..validation.rollout import rollout_seconds
+        header += f" {'MJ Euler':>9s} {'MJ RK4':>8s} {'Euler/ours':>10s} {'RK4/ours':>9s}"
+    print(header)
+    for name in names:
+        scenario = preset(name, duration=args.duration)
+        t = time_scenario(scenario, repeat=args.repeat)
+        line = f"{name:26s} {t['steps']:6d} {t['first_call_s']:8.3f} {t['us_per_step']:8.3f}"
+        if not args.no_mujoco:
+            # open loop: MuJoCo gets our run's thrust, roll torque and joint torques per step
+            controls = base_and_joint_forces(scenario, t["data"])
+            cs = t["compiled"]
+            start = np.concatenate([cs.qb0, cs.qm0])
+            mj = {i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=max(1, args.repeat // 2))
+                  / len(controls) * 1e6 for i in ("Euler", "RK4")}
+            line += (f" {mj['Euler']:9.3f} {mj['RK4']:8.3f} {mj['Euler'] / t['us_per_step']:10.1f}"
+                     f" {mj['RK4'] / t['us_per_step']:9.1f}")
+        print(line, flush=True)
+    return 0

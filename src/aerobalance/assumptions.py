@@ -1,0 +1,22 @@
+"""Every number the study does not give, as data (DESIGN §4); the report lists them all and
+``tests/test_report.py`` checks that docs/assumptions.md names each one."""
+
+ASSUMPTIONS: tuple[tuple[str, str], ...] = (
+    ("2-link arm", "links 0.25 m, 0.5 kg each, uniform rods (CoG mid-link, I = m l²/12), joint 1 at the UAV CoG"),
+    ("3-link arm", "links 0.20, 0.20, 0.10 m; 0.4, 0.4, 0.2 kg (same reach and mass as the 2-link arm)"),
+    ("battery", "2.0 kg, 7.5e-3 kg·m² (0.20 × 0.07 m box); fixed at body point (0, r_s) where it does not slide"),
+    ("pendulum", "pivot at the UAV CoG, massless 0.25 m rod, the 2.0 kg battery as a point bob"),
+    ("counterweight arm", "two 0.25 m links, 1.0 kg each, at joint 1; it carries the battery's 2 kg"),
+    ("reaction wheel", "at the UAV CoG, I_RW = 0.01 kg·m², massless; speed limit 600 rad/s for the report"),
+    ("joint zeros", "arm joint 1, counterweight joint 1 and pendulum α = −π/2 (q = 0 hangs down); others α = 0"),
+    ("start", "UAM at rest in static equilibrium at the origin, φ = 0; EE at (0.15, −0.30) m from the UAV CoG; "
+              "elbow q2 > 0; counterweights and zero-torque arm sides balanced, solved with the arm"),
+    ("counterweight start", "its CoG 0.19 m below the UAV CoG"),
+    ("roll integrator", "preloaded with the static moment the laws leave"),
+    ("hover feed-forward", "U1 = M g + PID (total mass, payload excluded)"),
+    ("figure-eight", "x = x₀ + 0.10 sin θ, y = y₀ + 0.05 sin 2θ, θ = 2π s(t/T), quintic s, T = 19 s or 10 s"),
+    ("workspace lines", "a(t) = 6 v t (T_a − t)/T_a³ up to v: slow 0.10 m/s in 2 s, fast 0.20 m/s in 1 s"),
+    ("picking path", "approach (+0.06, −0.04) m in 0–8.5 s, grasp, slow retreat until lift-off, then faster, at rest at 20 s"),
+    ("singularity", "condition number of the task matrix above 1e6 ends a run"),
+    ("crash", "0.5 m of altitude lost, or a roll beyond 1.2 rad, ends a run"),
+)

@@ -1,0 +1,182 @@
+"""The whole study as one report: ``aerobalance reproduce`` (issue 10).
+
+The report is data first (:class:`Section`, :class:`Table`, figures as files), rendered twice:
+a self-contained ``index.html`` (figures beside it, relative paths, opens from disk) and a
+``summary.md``. Chapters follow the study; the claim table comes from :mod:`aerobalance.claims`.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import __version__
+from .assumptions import ASSUMPTIONS
+from .claims import CLAIMS, NOT_APPLICABLE, NOT_REPRODUCED, REPRODUCED, StudyRuns
+
+
+@dataclass
+class Table:
+    header: list[str]
+    rows: list[list]
+    caption: str = ""
+
+
+@dataclass
+class Section:
+    title: str
+    text: str = ""
+    tables: list[Table] = field(default_factory=list)
+    figures: list[tuple[str, str]] = field(default_factory=list)  # (path relative to the report, caption)
+
+
+CHAPTERS = (
+    ("Chapter 2 — static balancing", ("initial-2r", "sliding-battery", "pendulum", "dual-arm-x", "dual-arm-xy")),
+    ("Chapter 3 — dynamic balancing", ("reaction-wheel", "arm-on-slider", "dynamic-sliding-battery")),
+    ("Chapter 4 — redundant arms", ("initial-3r", "initial-3r-dls", "sliding-battery-3r", "arm-on-slider-3r")),
+)
+PERIODS = (19.0, 10.0)
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def metrics_table(runs: StudyRuns, names, periods) -> Table:
+    rows = []
+    for name in names:
+        for p in periods:
+            s = runs.summary(name, p)
+            speed = max(s["max_joint_speed"].values())
+            rows.append([name, f"{p:g}", s["max_abs_roll_deg"], s["max_abs_dx"] * 1e3, s["max_abs_dy"] * 1e3,
+                         s["ee_max_error"] * 1e3, speed,
+                         s["termination"] + (f" at {s['simulated_time']:.2f} s" if s["termination"] != "completed" else "")])
+    return Table(["preset", "T (s)", "max |roll| (°)", "max |Δx| (mm)", "max |Δy| (mm)", "EE max error (mm)",
+                  "max joint speed", "termination"], rows)
+
+
+def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]:
+    """Every preset of chapters 2–4 with each figure-eight: runs saved with their figure sets."""
+    from .presets import preset
+    from .simulate import simulate
+    sections = []
+    for title, names in CHAPTERS:
+        figures = []
+        for name in names:
+            for p in periods:
+                progress(f"{name} {p:g} s")
+                result = simulate(preset(name, duration=p))
+                runs.summaries[(name, p)] = result.summary
+                run_dir = out / "runs" / f"{name}-{p:g}s"
+                result.save(run_dir)
+                paths = result.plot(run_dir)
+                for path in paths:
+                    if Path(path).name in ("uam.png", "roll.png") and p == periods[0]:
+                        figures.append((str(Path(path).relative_to(out)), f"{name}, {p:g} s: {Path(path).stem}"))
+        sections.append(Section(title, "Each run's folder under runs/ holds its time series, summary, scenario and "
+                                       "the full figure set.", [metrics_table(runs, names, periods)], figures))
+    return sections
+
+
+def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
+    rows, counts = [], {REPRODUCED: 0, NOT_REPRODUCED: 0, NOT_APPLICABLE: 0}
+    for claim in CLAIMS:
+        try:
+            measured, status, reason = claim.evaluate(runs)
+        except KeyError as exc:
+            measured, status, reason = "—", NOT_APPLICABLE, f"needs a study this run skipped ({exc})"
+        counts[status] += 1
+        rows.append([claim.id, f"§{claim.section}", claim.statement, measured, status, reason])
+    text = (f"{counts[REPRODUCED]} reproduced, {counts[NOT_REPRODUCED]} not reproduced, "
+            f"{counts[NOT_APPLICABLE]} not applicable, of {len(CLAIMS)} claims.")
+    return Section("The study's claims", text, [Table(["claim", "study", "statement", "ours", "status", "reason"], rows)]), counts
+
+
+def assumptions_section() -> Section:
+    return Section("Assumptions", "What the study does not give (DESIGN §4); all overridable in a scenario file.",
+                   [Table(["item", "default"], [list(a) for a in ASSUMPTIONS])])
+
+
+# --- rendering ------------------------------------------------------------------------------------
+
+_CSS = """body{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:4px 8px;
+text-align:left;vertical-align:top}th{background:#f0f0f0}figure{display:inline-block;margin:0.5em;width:46%}
+figure img{width:100%}figcaption{font-size:0.85em;color:#555}.reproduced{color:#176e2e}
+.not-reproduced{color:#a8321d}.not-applicable{color:#777}"""
+
+
+def render_html(title: str, sections: list[Section], path: Path) -> None:
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+             f"<style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>"]
+    parts.append("<ul>" + "".join(f"<li><a href='#s{i}'>{html.escape(s.title)}</a></li>"
+                                  for i, s in enumerate(sections)) + "</ul>")
+    for i, s in enumerate(sections):
+        parts.append(f"<h2 id='s{i}'>{html.escape(s.title)}</h2><p>{html.escape(s.text)}</p>")
+        for t in s.tables:
+            parts.append("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in t.header) + "</tr>")
+            for row in t.rows:
+                cells = []
+                for v in row:
+                    cls = f" class='{v.replace(' ', '-')}'" if v in (REPRODUCED, NOT_REPRODUCED, NOT_APPLICABLE) else ""
+                    cells.append(f"<td{cls}>{html.escape(_fmt(v))}</td>")
+                parts.append("<tr>" + "".join(cells) + "</tr>")
+            parts.append("</table>")
+        for src, caption in s.figures:
+            parts.append(f"<figure><img src='{html.escape(src)}' alt='{html.escape(caption)}'>"
+                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    parts.append("</body></html>")
+    path.write_text("\n".join(parts))
+
+
+def render_markdown(title: str, sections: list[Section], path: Path) -> None:
+    lines = [f"# {title}", ""]
+    for s in sections:
+        lines += [f"## {s.title}", "", s.text, ""]
+        for t in s.tables:
+            lines.append("| " + " | ".join(t.header) + " |")
+            lines.append("|" + "---|" * len(t.header))
+            lines += ["| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |" for row in t.rows]
+            lines.append("")
+        lines += [f"![{c}]({src})" for src, c in s.figures]
+        lines.append("")
+    path.write_text("\n".join(lines))
+
+
+def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
+    """Run every experiment of the study and write ``index.html`` and ``summary.md`` to out_dir.
+
+    ``quick`` runs the 10 s figure-eight only and skips the long studies, for a first look.
+    Returns the claim counts and wall time.
+    """
+    from tqdm import tqdm
+    out = Path(out_dir)
+    if (out / "runs").exists():
+        shutil.rmtree(out / "runs")
+    out.mkdir(parents=True, exist_ok=True)
+    periods = (10.0,) if quick else PERIODS
+    total = sum(len(names) for _, names in CHAPTERS) * len(periods)
+    bar = tqdm(total=total, disable=not show_progress, unit="run", desc="reproduce")
+
+    def progress(label):
+        bar.set_postfix_str(label)
+        bar.update(1)
+
+    t0 = time.perf_counter()
+    runs = StudyRuns()
+    sections = run_chapters(runs, out, periods, progress)
+    bar.close()
+    claims, counts = claims_section(runs)
+    sections = [claims] + sections + [assumptions_section()]
+    title = f"aerobalance {__version__}: reproduction of Giunchi (2023), Dynamic balancing methods for aerial manipulators"
+    render_html(title, sections, out / "index.html")
+    render_markdown(title, sections, out / "summary.md")
+    info = {"claims": counts, "wall_time_s": time.perf_counter() - t0, "quick": quick}
+    (out / "reproduce.json").write_text(json.dumps(info, indent=2) + "\n")
+    return info

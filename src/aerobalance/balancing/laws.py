@@ -136,7 +136,8 @@ class CounterweightArm(BalancingLaw):
         if self.variant not in ("x", "xy"):
             raise field_error("laws.counterweight-arm.variant", "'x' or 'xy'", self.variant)
         for b in self.bodies:
-            model.body(b)
+            if b not in [x.name for x in model.bodies]:
+                raise field_error("laws.counterweight-arm.bodies", f"names of bodies {[x.name for x in model.bodies]}", b)
         if sum(model.body(b).mass for b in self.bodies) <= 0:
             raise field_error("laws.counterweight-arm.bodies", "bodies with total mass > 0", self.bodies)
 

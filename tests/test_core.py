@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import tomllib
 
 import numpy as np
@@ -166,11 +165,12 @@ def test_initial_2r_starts_in_equilibrium():
     assert r["U2"][0] + gravity_moment == pytest.approx(0.0, abs=1e-12)
     assert r["U1"][0] == pytest.approx(model.total_mass * model.gravity, rel=1e-15)
     # without the preload the UAV starts out of balance and rolls: the preload is what holds it
-    cs = compile_scenario(s.replace(trajectory=Hold(3.0)), q0)
-    par = cs.par.copy()
+    held = s.replace(trajectory=Hold(3.0))
+    par = compile_scenario(held, q0).par.copy()
     par[K.P_IPHI0] = 0.0
-    unloaded = _run_with(s.replace(trajectory=Hold(3.0)), par=par)
-    print(f"\ninitial-2r at rest, roll integrator not preloaded: peak roll {np.abs(unloaded['roll']).max():.2e} rad")
+    unloaded = _run_with(held, par=par)
+    print(f"\ninitial-2r: static arm moment {gravity_moment:.4f} N m; at rest with the roll integrator not "
+          f"preloaded the peak roll is {np.abs(unloaded['roll']).max():.2e} rad")
     assert np.abs(unloaded["roll"]).max() > 1e-3  # measured 2.3e-3 rad
 
 

@@ -151,15 +151,19 @@ class Scenario:
             raise field_error("solver.damping", ">= 0", self.solver.damping)
         if self.solver.weights and (len(self.solver.weights) != self.model.n_joints or min(self.solver.weights) <= 0):
             raise field_error("solver.weights", f"{self.model.n_joints} positive numbers (one per joint)", self.solver.weights)
-        self.model.point(self.ee_point)
-        object.__setattr__(self, "bodies", resolved_sets(self.model, self.bodies, self.ee_point))
+        points = [p.name for p in self.model.points]
+        if self.ee_point not in points:
+            raise field_error("ee_point", f"one of {points}", self.ee_point)
+        bodies = [b.name for b in self.model.bodies]
         for key in ("cog", "torque", "zrt"):
             for b in getattr(self.bodies, key):
-                if b == self.model.base.name:
-                    raise field_error(f"bodies.{key}", "bodies other than the UAV", b)
-                self.model.body(b)
-        for j, _ in self.start.guess + self.start.fixed:
-            self.model.joint_index(j)
+                if b not in bodies:
+                    raise field_error(f"bodies.{key}", f"names of bodies other than the UAV {bodies}", b)
+        object.__setattr__(self, "bodies", resolved_sets(self.model, self.bodies, self.ee_point))
+        for key in ("guess", "fixed"):
+            for j, _ in getattr(self.start, key):
+                if j not in self.model.joint_names:
+                    raise field_error(f"start.{key}", f"joint names {list(self.model.joint_names)}", j)
         sets = SetTable(self.model, self.bodies)
         for law in self.laws:
             law.validate(self.model, sets)

@@ -73,6 +73,10 @@ def uam(arm: str = "2r", mechanism: str = "fixed-battery") -> Model:
     arm : {'2r', '3r'}
     mechanism : {'fixed-battery', 'slider', 'pendulum', 'dual-arm', 'wheel', 'arm-on-slider'}
     """
+    if arm not in ("2r", "3r"):
+        raise ValueError(f"arm: must be '2r' or '3r', got {arm!r}")
+    if arm == "3r" and mechanism == "dual-arm":
+        raise ValueError("mechanism: 'dual-arm' is defined for the 2r arm only (the study's §2.4), got arm '3r'")
     spec = {"2r": ARM_2R, "3r": ARM_3R}[arm]
     extra = []
     arm_parent, arm_origin = "uav", (0.0, 0.0)

@@ -1,0 +1,58 @@
+"""``aerobalance pick [CONFIG…] [--out DIR]``: the load-picking comparison of study §5.3."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+
+def add(sub):
+    from ..payload import PICK_CONFIGS
+    p = sub.add_parser("pick", help="load picking (study §5): run the configurations, write figures and a table")
+    p.add_argument("configs", nargs="*", metavar="CONFIG",
+                   help=f"configurations (default: {' '.join(PICK_CONFIGS)}); 'x' or 'pick/x'")
+    p.add_argument("--out", default="out/pick", help="output folder (default out/pick)")
+    p.add_argument("--no-run-figures", action="store_true", help="skip each run's own figure set")
+    p.set_defaults(func=pick)
+
+
+def _cell(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return "inf" if math.isinf(v) else f"{v:.4g}"
+    return str(v)
+
+
+def write_table(rows, out: Path) -> None:
+    """pick.csv (full precision) and pick.md (4 significant digits)."""
+    names = list(rows[0])
+    with open(out / "pick.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, names)
+        w.writeheader()
+        w.writerows(rows)
+    lines = ["| " + " | ".join(names) + " |", "|" + "---|" * len(names)]
+    lines += ["| " + " | ".join(_cell(r[k]) for k in names) + " |" for r in rows]
+    (out / "pick.md").write_text("\n".join(lines) + "\n")
+
+
+def pick(args) -> int:
+    from .. import plotting
+    from ..payload import PICK_CONFIGS, pick_table, run_picks
+    from ..plotting.payload import save_pick_figures
+    out = Path(args.out)
+    results = run_picks(args.configs or PICK_CONFIGS)
+    for r in results:
+        run_dir = out / r.scenario.name.removeprefix("pick/")
+        r.save(run_dir)
+        if hasattr(plotting, "figure_set") and not args.no_run_figures:
+            r.plot(run_dir)
+        print(r.line())
+    rows = pick_table(results)
+    write_table(rows, out)
+    for path in save_pick_figures(results, out):
+        print(f"wrote {path}")
+    print((out / "pick.md").read_text(), end="")
+    print(f"wrote {out}/")
+    return 0

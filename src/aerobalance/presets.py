@@ -114,3 +114,7 @@ def preset(name: str, duration: float = 19.0, **changes) -> Scenario:
     fields.update(build())
     fields.update(changes)
     return Scenario(**fields)
+
+
+# the load-picking presets (study §5) register themselves into PRESETS
+from . import payload  # noqa: E402,F401

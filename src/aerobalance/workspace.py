@@ -1,0 +1,254 @@
+"""Workspace scans (study §3.4): straight lines from the balanced start in N directions.
+
+Every line starts from the same balanced start (DESIGN §9 D3) and follows the straight-line
+profile of :class:`aerobalance.trajectories.line.Line` until its first stop criterion:
+
+* ``joint-limit`` / ``velocity-limit`` (with the joint): the model's joint ranges and speed
+  limits (DESIGN §4: first revolute ±90°, later revolutes ±140°, prismatic ±0.125 m; 2 rad/s,
+  0.3 m/s), study §3.4;
+* ``uav-translation``: the UAV's horizontal travel beyond 0.02 m, study §3.4;
+* ``ee-error``: end-effector tracking error beyond a bound (not in the study; 0.01 m default);
+* ``singular``: the task matrix's condition number beyond the scenario's limit (DESIGN §9);
+* ``non-finite``, ``crash``: a run that breaks down; ``completed``: no stop within ``max_time``.
+
+The stop point is the end-effector position at the step where the criterion was met. The lines
+of one scan run in one compiled call, parallel over lines (:func:`aerobalance.kernel.run_batch_k`),
+or one after the other (``parallel=False``); both give identical results.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import kernel as K
+from .model.core import Model, field_error
+from .scenario import Scenario, Stops
+from .simulate import compile_scenario, run_compiled, solve_start
+from .trajectories.line import PROFILES, Line
+
+UAV_TRANSLATION = 0.02  # m, study §3.4
+EE_ERROR = 0.01         # m, ASSUMPTION (beyond the study; its ref. [26] uses one, value not found)
+MAX_TIME = 30.0         # s; the slowest study line stops within ≈ 7 s
+COL_T, COL_X, COL_EE_X, COL_EE_Y = (K.COLUMNS.index(c) for c in ("t", "x", "ee_x", "ee_y"))
+
+
+def workspace_stops(scenario: Scenario, ee_error: float | None = EE_ERROR,
+                    uav_translation: float | None = UAV_TRANSLATION) -> Stops:
+    """The scenario's stops with the workspace criteria of study §3.4 switched on."""
+    return replace(scenario.stops, joint_limits=True, velocity_limits=True,
+                   uav_translation=uav_translation, ee_error=ee_error)
+
+
+@dataclass(frozen=True)
+class LineStop:
+    """Where and why one line stopped.
+
+    Attributes
+    ----------
+    direction_deg : float
+        Direction of the line, degrees counter-clockwise from +x.
+    x, y : float
+        End-effector position at the stop, world axes, m (the UAV starts at the origin).
+    time : float
+        Stop time, s.
+    cause : str
+        One of :data:`aerobalance.kernel.CAUSES`, or ``error`` when the line could not be set up
+        (its stop point is then NaN and it is left out of the area).
+    joint : str
+        The joint of a ``joint-limit`` or ``velocity-limit`` stop; for ``error``, the message.
+    distance : float
+        Path length of the desired line at the stop, s(t), m.
+    uav_x : float
+        UAV horizontal translation at the stop, m.
+    condition : float
+        Condition-number estimate of the task matrix at the stop.
+    """
+
+    direction_deg: float
+    x: float
+    y: float
+    time: float
+    cause: str
+    joint: str
+    distance: float
+    uav_x: float
+    condition: float
+
+
+@dataclass(frozen=True)
+class Scan:
+    """One workspace scan: a scenario, a speed profile and its lines, ordered by direction.
+
+    ``start`` is the end-effector start point (m), ``q0`` the balanced start (x, y, φ, q_m) of
+    ``model``, for drawing the UAM; ``profile`` the line profile (its direction is per line).
+    """
+
+    scenario: str
+    speed: str
+    start: tuple[float, float]
+    lines: tuple[LineStop, ...]
+    model: Model = field(repr=False, compare=False, default=None)
+    q0: tuple[float, ...] = ()
+    profile: Line | None = None
+
+    @property
+    def area(self) -> float:
+        """Area enclosed by the stop points taken in direction order (shoelace formula), m²."""
+        return polygon_area([(s.x, s.y) for s in self.lines])
+
+    def sector_area(self, lo_deg: float, hi_deg: float) -> float:
+        """Area (m²) of the part of the outline swept by the directions in [lo_deg, hi_deg].
+
+        The stop points lie on their lines (within the EE error bound), so the outline is star
+        shaped about the start point and the area splits into the triangles (start, stop i,
+        stop i+1); this sums those whose directions both lie in the range (degrees, mod 360).
+        """
+        pts = np.array([(s.x, s.y) for s in self.lines]) - np.asarray(self.start)
+        ang = np.array([s.direction_deg for s in self.lines])
+        inside = ((ang - lo_deg) % 360.0) <= ((hi_deg - lo_deg) % 360.0 or 360.0)
+        nxt = np.roll(np.arange(len(pts)), -1)
+        tri = 0.5 * (pts[:, 0] * pts[nxt, 1] - pts[nxt, 0] * pts[:, 1])
+        keep = inside & inside[nxt] & np.isfinite(tri)
+        return float(abs(tri[keep].sum()))
+
+    def counts(self) -> dict[str, int]:
+        """Number of lines per stop label (``joint-limit q2``, ``velocity-limit q2``, …)."""
+        out: dict[str, int] = {}
+        for s in self.lines:
+            key = f"{s.cause} {s.joint}".strip()
+            out[key] = out.get(key, 0) + 1
+        return dict(sorted(out.items()))
+
+    def rows(self) -> list[dict]:
+        """One dict per line, with the scan's scenario and speed (the CSV rows)."""
+        return [{"scenario": self.scenario, "speed": self.speed, **dataclasses.asdict(s)} for s in self.lines]
+
+
+def polygon_area(points) -> float:
+    """Area of a simple polygon given by its vertices in order (shoelace formula), m²."""
+    p = np.asarray(points, float).reshape(-1, 2)
+    p = p[np.isfinite(p).all(axis=1)]
+    if len(p) < 3:
+        return 0.0
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
+
+
+def _profile(speed, max_time) -> tuple[str, Line]:
+    if isinstance(speed, Line):
+        return "custom", replace(speed, time=max_time)
+    if speed not in PROFILES:
+        raise field_error("speed", f"one of {', '.join(PROFILES)} or a Line", speed)
+    return speed, Line(time=max_time, **PROFILES[speed])
+
+
+def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float = MAX_TIME,
+         stops: Stops | None = None, parallel: bool = True, progress: bool | None = None,
+         chunk: int = 0) -> Scan:
+    """Scan the workspace of a scenario with straight lines in ``directions`` directions.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The configuration (its trajectory is replaced by the lines).
+    directions : int
+        Number of equally spaced directions, θ_i = 360° i/N (the study uses 60).
+    speed : {'slow', 'fast'} or Line
+        The line profile (DESIGN §4); a :class:`Line` gives a custom profile (its direction is
+        replaced).
+    max_time : float
+        Longest run of one line, s; a line that meets no stop by then is ``completed``.
+    stops : Stops, optional
+        Stop criteria; default :func:`workspace_stops` (study §3.4 plus an EE error bound).
+    parallel : bool
+        Run the lines in one compiled call, parallel over lines (else one after the other).
+    progress : bool, optional
+        Show a progress bar; default: when the output is a terminal.
+    chunk : int
+        Lines per compiled call (bounds memory and sets the progress steps); 0: automatic.
+    """
+    if isinstance(directions, bool) or not isinstance(directions, int) or directions < 1:
+        raise field_error("directions", "an integer >= 1", directions)
+    if not (isinstance(max_time, (int, float)) and max_time > 0):
+        raise field_error("max_time", "> 0 s", max_time)
+    label, profile = _profile(speed, float(max_time))
+    base = scenario.replace(stops=stops or workspace_stops(scenario), duration=None, trajectory=profile)
+    q0 = solve_start(base)
+    angles = [360.0 * i / directions for i in range(directions)]
+    compiled, lines = [], [None] * directions
+    for i, a in enumerate(angles):
+        try:
+            compiled.append((i, compile_scenario(base.replace(trajectory=replace(profile, direction_deg=a)), q0)))
+        except ValueError as exc:  # recorded, the scan goes on
+            lines[i] = LineStop(a, float("nan"), float("nan"), 0.0, "error", str(exc), 0.0, 0.0, float("nan"))
+    ee0 = compiled[0][1].traj_pos[0] if compiled else (np.nan, np.nan)
+    results = _run_parallel(compiled, progress, chunk) if parallel else _run_serial(compiled, progress)
+    names = scenario.model.joint_names
+    for (i, cs), (row, cause, detail, cond) in zip(compiled, results):
+        if row is None:  # stopped before its first step: at the start
+            row = np.zeros(K.NCOL)
+            row[[COL_X, COL_EE_X, COL_EE_Y]] = cs.qb0[0], cs.traj_pos[0, 0], cs.traj_pos[0, 1]
+        t = float(row[COL_T])
+        lines[i] = LineStop(angles[i], float(row[COL_EE_X]), float(row[COL_EE_Y]), t, K.CAUSES[cause],
+                            names[detail] if 0 <= detail < len(names) else "",
+                            float(profile.distance(t)[0]), float(row[COL_X] - q0[0]), float(cond))
+    return Scan(scenario.name, label, (float(ee0[0]), float(ee0[1])), tuple(lines), scenario.model,
+                tuple(float(v) for v in q0), profile)
+
+
+def _bar(total, progress):
+    from tqdm import tqdm
+    return tqdm(total=total, unit="line", disable=None if progress is None else not progress, leave=False)
+
+
+def _run_serial(compiled, progress):
+    out = []
+    with _bar(len(compiled), progress) as bar:
+        for _, cs in compiled:
+            data, cause, detail, cond = run_compiled(cs)
+            out.append((data[-1] if len(data) else None, cause, detail, cond))
+            bar.update()
+    return out
+
+
+def _stack(group):
+    """The kernel inputs of several compiled lines with a leading run axis (``run_batch_k``)."""
+    first = group[0]
+    cm = type(first.cm)(*(np.stack([np.asarray(getattr(cs.cm, f)) for cs in group]) for f in first.cm._fields))
+    rest = [np.ascontiguousarray(np.stack([getattr(cs, f.name) for cs in group]))
+            for f in dataclasses.fields(first) if f.name != "cm"]
+    return cm, rest
+
+
+def _run_parallel(compiled, progress, chunk):
+    """All lines in compiled batches, parallel over the lines of a batch."""
+    import numba
+    if not compiled:
+        return []
+    chunk = chunk or 8 * numba.get_num_threads()
+    first = compiled[0][1]
+    n_rows = first.ipar[K.I_NSTEPS] + 1
+    width = K.NCOL + 4 * first.cm.n_joints
+    # one log for all batches: the kernel writes every row it reports, and untouched pages of a
+    # large allocation are never mapped, so only the rows the lines reach cost memory
+    log = np.empty((min(chunk, len(compiled)), n_rows, width))
+    out = []
+    with _bar(len(compiled), progress) as bar:
+        for lo in range(0, len(compiled), chunk):
+            group = [cs for _, cs in compiled[lo:lo + chunk]]
+            cm, arrays = _stack(group)
+            status = np.zeros((len(group), 4))
+            K.run_batch_k(cm, *arrays, log[:len(group)], status)
+            for r in range(len(group)):
+                logged = int(status[r, 0])
+                row = log[r, logged - 1].copy() if logged else None
+                out.append((row, int(status[r, 1]), int(status[r, 2]), float(status[r, 3])))
+            bar.update(len(group))
+    return out
+
+
+__all__ = ["scan", "Scan", "LineStop", "polygon_area", "workspace_stops", "UAV_TRANSLATION", "EE_ERROR",
+           "MAX_TIME"]

@@ -1,0 +1,35 @@
+"""``aerobalance compare PRESET… [--duration S] [--baseline initial-2r] [--out DIR]``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import scenario_arg
+
+
+def add(sub):
+    p = sub.add_parser("compare", help="run several presets and tabulate their metrics against a baseline")
+    p.add_argument("scenarios", nargs="+", metavar="PRESET", help="preset names or scenario .toml files")
+    p.add_argument("--duration", type=float, default=19.0, help="figure-eight period / run length, s (default 19)")
+    p.add_argument("--baseline", default="initial-2r", help="preset or .toml the ratios refer to (default initial-2r)")
+    p.add_argument("--out", default="out/compare", help="folder for compare.csv, compare.md, roll_overlay.png")
+    p.add_argument("--no-plots", action="store_true", help="skip roll_overlay.png")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..compare import compare, markdown, write_table
+    # resolve every argument first: a typo fails in one line before any run
+    baseline = scenario_arg(args.baseline, args.duration)
+    scenarios = [scenario_arg(v, args.duration) for v in args.scenarios]
+    rows, results = compare(scenarios, baseline)
+    out = Path(args.out)
+    preamble = (f"Baseline {baseline.name}, {baseline.run_duration:g} s; ratios are baseline/preset "
+                "(> 1: the preset does better by that factor).\n\n")
+    write_table(rows, out, "compare", preamble=preamble)
+    if not args.no_plots:
+        from ..plotting.compare import roll_overlay
+        roll_overlay(results, out / "roll_overlay.png")
+    print(markdown(rows), end="")
+    print(f"wrote {out}/")
+    return 0 if all(r.termination == "completed" for r in results) else 1

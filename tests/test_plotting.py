@@ -1,0 +1,121 @@
+"""Figures, ``aerobalance compare`` and the r_s study (study §2.2, claim R4).
+
+The figure tests check that every expected PNG is written and is a real image; their
+readability was checked by eye (see docs). The R4 test runs the study's seven r_s values.
+"""
+
+from __future__ import annotations
+
+import csv
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from aerobalance.cli import main
+from aerobalance.plotting import figure_set
+from aerobalance.presets import preset
+from aerobalance.simulate import simulate
+from aerobalance.studies import RS_VALUES, rs_study
+
+BASE = {"uam.png", "translation.png", "roll.png", "controls.png", "joints.png", "joint_velocities.png"}
+EXPECTED = {
+    "initial-2r": BASE,
+    "sliding-battery": BASE,
+    "pendulum": BASE,
+    "dual-arm-x": BASE,
+    "reaction-wheel": BASE | {"moments.png", "wheel.png"},
+    "arm-on-slider": BASE | {"moments.png"},
+    "dynamic-sliding-battery": BASE | {"moments.png"},
+}
+
+
+def short(name):
+    """The preset's 10 s figure-eight, run for its first 0.5 s only (keeps the test fast)."""
+    return preset(name, duration=10).replace(duration=0.5)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_figure_set_writes_every_expected_png(tmp_path, name):
+    paths = figure_set(simulate(short(name)), tmp_path)
+    assert {p.name for p in paths} == EXPECTED[name]
+    assert {p.name for p in tmp_path.iterdir()} == EXPECTED[name]
+    for p in paths:
+        img = mpimg.imread(p)
+        # 8 in wide at 100 dpi at least, and not a blank canvas
+        assert img.shape[1] >= 800 and img.shape[0] >= 500
+        assert np.ptp(img[..., :3]) > 0.5
+
+
+def test_figure_set_without_folder_returns_the_figures():
+    import matplotlib.pyplot as plt
+    figs = figure_set(simulate(short("sliding-battery")))
+    assert set(figs) == BASE
+    uam = figs["uam.png"].axes[0]
+    labels = uam.get_legend_handles_labels()[1]
+    # the counterweight preset shows both CoGs and their projections onto the UAV axis
+    assert sum("CoG → UAV axis" in s for s in labels) == 2
+    assert "end-effector" in labels and "UAM CoG" in labels
+    for f in figs.values():
+        plt.close(f)
+
+
+def read_csv(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_compare_cli_writes_table_and_overlay(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    code = main(["compare", "sliding-battery", "pendulum", "--duration", "10", "--out", str(out)])
+    assert code == 0
+    assert {p.name for p in out.iterdir()} == {"compare.csv", "compare.md", "roll_overlay.png"}
+    rows = read_csv(out / "compare.csv")
+    assert [r["preset"] for r in rows] == ["initial-2r", "sliding-battery", "pendulum"]
+    roll = {r["preset"]: float(r["max_roll_deg"]) for r in rows}
+    # the ratio column is baseline/preset, recomputed here from the roll column
+    for r in rows:
+        assert float(r["roll_ratio"]) == pytest.approx(roll["initial-2r"] / roll[r["preset"]], rel=1e-12)
+    assert float(rows[0]["roll_ratio"]) == 1.0
+    printed = capsys.readouterr().out
+    assert printed.count("\n| ") >= 3 and "sliding-battery" in printed
+
+
+def test_compare_bad_preset_is_one_line_exit_2(capsys, tmp_path):
+    code = main(["compare", "sliding-battery", "no-such-preset", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and "no-such-preset" in err and "scenario" in err
+    assert not any(tmp_path.iterdir())  # nothing ran
+
+
+def test_rs_study_cli(tmp_path, capsys):
+    code = main(["rs-study", "--duration", "10", "--out", str(tmp_path)])
+    assert code == 0
+    assert {p.name for p in tmp_path.iterdir()} == {"rs_study.csv", "rs_study.md", "rs_study.png"}
+    rows = read_csv(tmp_path / "rs_study.csv")
+    assert [float(r["r_s_m"]) for r in rows] == list(RS_VALUES)
+    assert "falls monotonically" in (tmp_path / "rs_study.md").read_text()
+
+
+def test_rs_study_changes_only_the_battery_height():
+    """At the preset's own r_s = −0.03 m the study's row is the preset's run, bit for bit."""
+    from aerobalance.compare import metrics
+    from aerobalance.studies import with_rs
+    assert with_rs(preset("sliding-battery"), -0.06).model.body("battery").joint.origin == (0.0, -0.06)
+    (row,) = rs_study(values=(-0.03,), duration=10)
+    plain = metrics(simulate(preset("sliding-battery", duration=10)))
+    assert row["max_roll_deg"] == plain["max_roll_deg"] and row["max_dx_mm"] == plain["max_dx_mm"]
+
+
+@pytest.mark.parametrize("duration", [19.0, 10.0])
+def test_r4_roll_falls_monotonically_as_rs_decreases(duration):
+    """Study §2.2, R4: max |roll| falls strictly as r_s goes from +0.06 to −0.06 m."""
+    rows = rs_study(duration=duration)
+    rolls = [r["max_roll_deg"] for r in rows]
+    print(f"R4 {duration:g} s: r_s -> max|roll| deg, ratio previous/this")
+    for r in rows:
+        print(f"  {r['r_s_m']:+.2f}  {r['max_roll_deg']:.4g}  {r['roll_ratio_prev']:.3g}")
+    print(f"  ratio +0.06/-0.06 = {rolls[0] / rolls[-1]:.3g}")
+    assert all(r["termination"] == "completed" for r in rows)
+    assert all(a > b for a, b in zip(rolls, rolls[1:]))

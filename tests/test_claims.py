@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import aerobalance as ab
+from aerobalance import kinematics as kin
 from aerobalance.balancing import CounterweightArm, ReactionWheel
 from aerobalance.presets import GUESS_2R
 from aerobalance.scenario import Start
@@ -69,6 +70,19 @@ def roll(name, duration, label="", **changes) -> float:
 
 def dx(name, duration, label="", **changes) -> float:
     return summary(name, duration, label, **changes)["max_abs_dx"]
+
+
+def displacement_parts(result, stride=10):
+    """(max |Δx_G|, max |(m_o/M) Δ(x_o − x_B)|), m: the UAV's x displacement split into the drift of
+    the system CoG (pushed by U1 sin φ, so by the roll) and the shift of the other bodies' CoG
+    (mass m_o) relative to the UAV, x_B = x_G − (m_o/M)(x_o − x_B); every ``stride``-th step."""
+    model = result.model
+    others = [b.name for b in model.bodies]
+    share = sum(b.mass for b in model.bodies) / model.total_mass
+    q = result.q()[::stride]
+    x_g = np.array([kin.system_cog(model, qk)[0] for qk in q])
+    offset = np.array([kin.system_cog(model, qk, others)[0] - qk[0] for qk in q])
+    return np.abs(x_g - x_g[0]).max(), share * np.abs(offset - offset[0]).max()
 
 
 def with_battery_height(name, r_s):
@@ -124,6 +138,15 @@ def test_r6_pendulum_displaces_the_uav_less_than_sliding_battery(duration):
     # NOT the study's "about 2×": ours 6.1 (19 s) and 5.0 (10 s) with the assumed 0.25 m
     # pendulum; 2.4–2.5 with a 0.15 m pendulum (sensitivity test below)
     assert 4.0 < ratio < 7.5
+    # why dx and roll ratios differ: both laws hold the CoG offset, so dx is the system CoG's
+    # drift, ẍ_G ≈ −g φ, which weighs the roll's mean, not its peak; the slider's mean roll is
+    # 14× (19 s) and 11× (10 s) the pendulum's
+    for name in ("sliding-battery", "pendulum"):
+        drift, shift = displacement_parts(run(name, duration))
+        assert shift < 0.05 * drift and drift == pytest.approx(dx(name, duration), rel=0.03)
+    mean = np.mean(run("sliding-battery", duration)["roll"]) / np.mean(run("pendulum", duration)["roll"])
+    record("R6", duration, "mean roll sliding-battery / pendulum", mean, "-")
+    assert mean > 8.0
 
 
 # the pendulum length at which our R5 and R6 both come close to the study's figures
@@ -265,6 +288,15 @@ def test_r12_dynamic_battery_displacement_versus_arm_on_slider(duration):
     # battery at r_s = −0.10 m (both presets) the 10 s ratio is 0.72 as in the study; at 19 s
     # no r_s in −0.01…−0.10 m gets below 1.37 (docs/claims-chapters-2-3.md)
     assert 1.0 < ratio < 2.0
+    # why: the arm-on-slider's roll is zero, so its system CoG stays put and all its dx is the
+    # shift of battery + arm against the UAV (0.115, 0.416 mm). The dynamic battery's shift is
+    # slightly smaller, as the study says (0.102, 0.374 mm: ratio 0.89, 0.90), but its residual
+    # roll adds a CoG drift (0.19, 0.18 mm) that arm-on-slider does not have
+    drift_dyn, shift_dyn = displacement_parts(run("dynamic-sliding-battery", duration))
+    drift_aos, shift_aos = displacement_parts(run("arm-on-slider", duration))
+    record("R12", duration, "battery+arm shift dynamic / arm-on-slider", shift_dyn / shift_aos, "< 1 (slightly smaller)")
+    assert 0.8 < shift_dyn / shift_aos < 1.0
+    assert drift_aos < 0.02 * drift_dyn
 
 
 def test_r12_battery_height_turns_the_10s_order():

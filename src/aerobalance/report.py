@@ -135,18 +135,68 @@ def render_html(title: str, sections: list[Section], path: Path) -> None:
     path.write_text("\n".join(parts))
 
 
+def markdown_table(table: Table) -> list[str]:
+    """A Markdown table (pipes inside cells escaped)."""
+    def cells(values):
+        return "| " + " | ".join(_fmt(v).replace("|", "\\|") for v in values) + " |"
+    return [cells(table.header), "|" + "---|" * len(table.header)] + [cells(row) for row in table.rows] + [""]
+
+
 def render_markdown(title: str, sections: list[Section], path: Path) -> None:
     lines = [f"# {title}", ""]
     for s in sections:
         lines += [f"## {s.title}", "", s.text, ""]
         for t in s.tables:
-            lines.append("| " + " | ".join(t.header) + " |")
-            lines.append("|" + "---|" * len(t.header))
-            lines += ["| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |" for row in t.rows]
-            lines.append("")
+            lines += markdown_table(t)
         lines += [f"![{c}]({src})" for src, c in s.figures]
         lines.append("")
     path.write_text("\n".join(lines))
+
+
+_FIGURES_ON_PAGE = ("uam", "roll", "translation", "joints", "joint_velocities", "controls", "moments", "wheel")
+
+
+def configuration_pages(docs_dir, names=None) -> list[Path]:
+    """One documentation page per preset (model, laws, metrics, figures): docs/configurations/."""
+    from .model import model_description
+    from .presets import PRESETS, preset
+    from .simulate import simulate
+    docs = Path(docs_dir)
+    pages = []
+    for name in names or [n for n in PRESETS if not n.startswith("pick/")]:
+        scenario = preset(name)
+        slug = name.replace("/", "-")
+        fig_dir = docs / "figures" / slug
+        runs = StudyRuns()
+        figures = []
+        for p in PERIODS:
+            result = simulate(preset(name, duration=p))
+            runs.summaries[(name, p)] = result.summary
+            if p == PERIODS[0]:
+                figures = [Path(x) for x in result.plot(fig_dir)]
+        model = model_description(scenario.model)
+        lines = [f"# {name}", "", scenario.description, "",
+                 f"Preset: `aerobalance run {name} --duration 19` (or `--duration 10`). "
+                 f"Solver: {scenario.solver.method}. Laws: "
+                 + (", ".join(f"`{law.kind}`" for law in scenario.laws) or "none (end-effector rows only)") + ".",
+                 "", "Body sets (DESIGN §9 D10): " + "; ".join(f"{k} = {', '.join(getattr(scenario.bodies, k))}"
+                                                            for k in ("cog", "torque", "zrt")) + ".", "",
+                 "## Model", "", "| body | parent | joint | coordinate | mass (kg) | inertia (kg·m²) | CoG (m) |",
+                 "|---|---|---|---|---|---|---|", f"| {scenario.model.base.name} | — | base | x, y, roll | "
+                 f"{scenario.model.base.mass} | {scenario.model.base.inertia} | (0, 0) |"]
+        for bname, b in model["bodies"].items():
+            lines.append(f"| {bname} | {b['parent']} | {b['joint']['type']} | {b['joint'].get('name', '—')} | "
+                         f"{b['mass']:.4g} | {b['inertia']:.4g} | ({b['com'][0]:.4g}, {b['com'][1]:.4g}) |")
+        lines += ["", "## Results (both figure-eights)", ""] + markdown_table(metrics_table(runs, [name], PERIODS))
+        lines += ["## Figures (19 s figure-eight)", ""]
+        order = {stem: i for i, stem in enumerate(_FIGURES_ON_PAGE)}
+        for f in sorted(figures, key=lambda f: order.get(f.stem, 99)):
+            lines.append(f"![{f.stem}](../figures/{slug}/{f.name})")
+        page = docs / "configurations" / f"{slug}.md"
+        page.parent.mkdir(parents=True, exist_ok=True)
+        page.write_text("\n".join(lines) + "\n")
+        pages.append(page)
+    return pages
 
 
 def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:

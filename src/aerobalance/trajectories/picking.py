@@ -94,7 +94,7 @@ class Picking(Trajectory):
         v = np.polyval(np.polyder(self._fast()[::-1]), t)
         if v.min() < -1e-12:
             raise field_error("trajectory.lift_time", "a value whose fast retreat does not reverse "
-                              "(move lift_time earlier or lower lift_rise)", self.lift_time)
+                              "(change lift_time, lift_rise or retreat)", self.lift_time)
 
     @property
     def duration(self):

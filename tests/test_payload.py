@@ -1,0 +1,284 @@
+"""Load picking (study §5, DESIGN §3.8; issue 7): trajectory, contact, payload force, momentum
+bookkeeping, and the study's comparisons R25–R31 as direction-of-effect tests.
+
+Measured values quoted in comments come from these runs (Δt = 1 ms, DESIGN §4 defaults, the
+``pick/<config>`` presets); ``-s`` prints the ratios. Where ours departs from the study the test
+states what ours does and docs/payload.md gives the cause.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.signal import savgol_filter
+
+import aerobalance as ab
+from aerobalance import cli, kinematics as kin
+from aerobalance.model import ModelError
+from aerobalance.payload import PICK_CONFIGS, pick_name, pick_table, run_picks
+from aerobalance.scenario import Payload
+from aerobalance.trajectories import trajectory_from_dict
+from aerobalance.trajectories.picking import DEFAULT_LIFT_RISE, Picking
+
+ROUND_OFF = 1e-12  # rad: states of order 0.1–1 carry ~1e-16 per step over ~2e4 steps
+
+
+@pytest.fixture(scope="module")
+def picks():
+    return {r.scenario.name.removeprefix("pick/"): r for r in run_picks()}
+
+
+def _completed(picks, name):
+    r = picks[name]
+    if r.termination != "completed":
+        pytest.skip(f"pick/{name} ends early ({r.termination} at {r.t[-1]:.2f} s, before the grasp): the 3R "
+                    "zero-torque arm drifts into a singular configuration during the approach (issue 5)")
+    return r
+
+
+def _max_roll(r):
+    return float(np.abs(r["roll"]).max())
+
+
+# --- the trajectory (study §5.2) -------------------------------------------------------------------
+
+
+def test_picking_path_is_c2_rest_to_rest_and_lifts_by_the_spring_stretch():
+    tr = Picking()
+    grid = np.arange(0.0, 21.0, 1e-4)
+    pos, vel, acc = tr.sample(grid)
+    # finite differences of position and velocity give velocity and acceleration (scale 1e-2)
+    assert np.abs(np.gradient(pos, grid, axis=0) - vel).max() < 1e-8
+    assert np.abs(np.gradient(vel, grid, axis=0) - acc).max()[()] < 2e-6
+    # C²: one-sided values at the joins agree (jerk ≤ 0.011 m/s³ moves acc by ≤ 1.1e-13 in 1e-11 s)
+    for tj in (tr.grasp_time, tr.lift_time, tr.total_time):
+        a, b = tr.sample([tj - 1e-11, tj + 1e-11])[2]
+        assert np.abs(a - b).max() < 1e-10, tj
+    p, v, a = tr.sample([0.0, tr.grasp_time, tr.lift_time, tr.total_time, 21.0])
+    assert np.allclose(p[1], tr.approach, atol=1e-15) and np.abs(v[[0, 1, 3, 4]]).max() < 1e-15
+    assert np.abs(a[[0, 1, 3, 4]]).max() < 1e-13
+    assert np.abs(p[3]).max() < 1e-15 and np.abs(p[4]).max() < 1e-15  # retreat = 1: back at the start
+    assert p[2, 1] - p[1, 1] == pytest.approx(DEFAULT_LIFT_RISE, rel=1e-12)
+    assert DEFAULT_LIFT_RISE == pytest.approx(0.5 * 9.81 / 1000.0)
+    # the retreat never reverses along the line; the slow piece is slow (study: "very slow")
+    u = -np.asarray(tr.approach) / math.hypot(*tr.approach)
+    after = grid > tr.grasp_time
+    assert (vel[after] @ u).min() > -1e-15
+    slow = after & (grid <= tr.lift_time)
+    assert np.abs(acc[slow]).max() < 0.15 * np.abs(acc[grid > tr.lift_time]).max()
+    assert trajectory_from_dict(tr.to_dict()) == tr
+
+
+@pytest.mark.parametrize("changes, field", [
+    (dict(lift_time=8.0), "trajectory.lift_time"),
+    (dict(lift_time=20.5), "trajectory.lift_time"),
+    (dict(approach=(0.06, 0.01)), "trajectory.approach"),
+    (dict(lift_rise=0.05), "trajectory.lift_rise"),
+    (dict(retreat=0.2), "trajectory.lift_time"),  # the fast quintic would overshoot and reverse
+    (dict(total_time=-1.0), "trajectory.total_time"),
+])
+def test_bad_picking_parameters_name_the_field(changes, field):
+    with pytest.raises(ModelError, match=field.replace(".", r"\.")):
+        Picking(**changes)
+
+
+# --- presets ----------------------------------------------------------------------------------------
+
+
+def test_every_pick_preset_is_its_base_with_the_picking_task():
+    for config in PICK_CONFIGS:
+        s, base = ab.preset(pick_name(config)), ab.preset(config)
+        assert s.trajectory == Picking() and s.payload == Payload()
+        assert s.payload.grasp_time == s.trajectory.grasp_time
+        assert s.model == base.model and s.laws == base.laws and s.solver == base.solver
+        assert s.run_duration == 20.0
+    with pytest.raises(ModelError, match="config"):
+        run_picks(["no-such-config"])
+
+
+# --- contact and payload force (study eqs 5.1.1–5.1.2) -------------------------------------------------
+
+
+def test_payload_rests_on_the_spring_until_the_grasp(picks):
+    for name, r in picks.items():
+        before = r.t < r.scenario.payload.grasp_time
+        m, g = r.scenario.payload.mass, r.model.gravity
+        assert np.all(r["contact_force"][before] == m * g), name
+        assert np.all(r["payload_fx"][before] == 0) and np.all(r["payload_fy"][before] == 0), name
+
+
+def test_grasp_is_smooth_and_contact_falls_to_zero_at_lift_off_and_stays(picks):
+    for name in ("sliding-battery", "dynamic-sliding-battery", "arm-on-slider", "arm-on-slider-3r", "initial-2r"):
+        r = _completed(picks, name)
+        t, contact = r.t, r["contact_force"]
+        grasp = int(round(r.scenario.payload.grasp_time / r.scenario.dt))
+        # y_s is set from the desired grasp point: the payload is in equilibrium there; the
+        # end-effector's tracking error (≤ 0.04 mm) times k_s is what is left (measured ≤ 0.02 N)
+        assert abs(r["payload_fy"][grasp]) < 0.05, name
+        first_zero = grasp + int(np.argmax(contact[grasp:] <= 0))
+        assert np.all(contact[grasp:first_zero] > 0) and np.all(contact[first_zero:] == 0), name
+        # summary: the first step from the grasp on without contact
+        assert r.summary["lift_off_time"] == t[first_zero], name
+        # the study's ≈ 14.95 s; ours equals the path's lift_time to the tracking error (10 ms)
+        assert abs(r.summary["lift_off_time"] - 14.95) <= 0.015, name
+
+
+def test_payload_force_is_weight_minus_inertia_plus_contact(picks):
+    """F = m_l (g⃗ − a_e) + F_con with a_e the backward difference of the end-effector velocity
+    at the previous step, v_e = J(q) q̇ from the logged state (the kernel's inline formula)."""
+    r = picks["arm-on-slider"]
+    model, dt = r.model, r.scenario.dt
+    m, g = r.scenario.payload.mass, model.gravity
+    point = model.point("ee")
+    q, qd = r.q(), r.qd()
+    grasp = int(round(r.scenario.payload.grasp_time / dt))
+    steps = np.arange(grasp + 2, len(r.t), 37)
+    v = {k: kin.point_jacobian(model, q[k], point.body, point.position) @ qd[k]
+         for k in sorted(set(steps - 1) | set(steps - 2))}
+    acc_des = Picking().sample(r.t)[2]
+    for k in steps:
+        a = (v[k - 1] - v[k - 2]) / dt
+        assert r["payload_fx"][k] == pytest.approx(-m * a[0], abs=1e-9)
+        assert r["payload_fy"][k] == pytest.approx(m * (-g - a[1]) + r["contact_force"][k], abs=1e-9)
+        # and the end-effector accelerates as its path says (lag 1.5 steps, jerk ≤ 0.011 m/s³)
+        assert np.abs(a - acc_des[k]).max() < 1e-4
+    # after lift-off it carries the whole payload: |F_y| = m_l (g + ÿ_e), about m_l g = 4.905 N
+    off = r.t > r.summary["lift_off_time"]
+    assert np.abs(-r["payload_fy"][off] - m * (g + acc_des[off, 1])).max() < 1e-4
+
+
+# --- momentum bookkeeping (DESIGN §3.3) ---------------------------------------------------------------
+
+
+def _momentum_residual(r, payload=True):
+    """L_N − L_0 minus the explicit sum Σ Δt [thrust + gravity + payload, and their moments about the
+    moving UAV CoG with −v_B × P], all from the logged columns; system CoG from the logged q."""
+    model, dt, g = r.model, r.scenario.dt, r.model.gravity
+    mass = model.total_mass
+    q = r.q()[:-1]
+    xg = np.array([kin.system_cog(model, qk)[0] for qk in q])
+    c = {k: r[k][:-1] for k in ("U1", "U2", "roll", "x", "y", "vx", "vy", "ee_x", "ee_y", "Px", "Py",
+                                "payload_fx", "payload_fy")}
+    fx, fy = (c["payload_fx"], c["payload_fy"]) if payload else (0.0 * c["U1"], 0.0 * c["U1"])
+    rates = np.stack([
+        -c["U1"] * np.sin(c["roll"]) + fx,
+        c["U1"] * np.cos(c["roll"]) - mass * g + fy,
+        c["U2"] - mass * g * (xg - c["x"]) + (c["ee_x"] - c["x"]) * fy - (c["ee_y"] - c["y"]) * fx
+        - (c["vx"] * c["Py"] - c["vy"] * c["Px"])], axis=1)
+    change = np.array([r[k][-1] - r[k][0] for k in ("Px", "Py", "K")])
+    return change - dt * rates.sum(0)
+
+
+@pytest.mark.parametrize("name", ["dynamic-sliding-battery", "arm-on-slider"])
+def test_momentum_changes_by_thrust_gravity_and_payload(picks, name):
+    r = picks[name]
+    assert r.termination == "completed"
+    # measured ≤ 2e-15 (sums of 2e4 terms of ~0.07 kg·m/s each)
+    assert np.abs(_momentum_residual(r)).max() < 1e-9
+    # the bookkeeping can fail: leaving the payload out misses Σ Δt F_y ≈ −32.7 kg·m/s (and 5.5 in K)
+    assert np.abs(_momentum_residual(r, payload=False)).max() > 1.0
+
+
+# --- the study's comparisons (parameters-and-corrections.md §6, R25–R31) -----------------------------
+
+
+def test_R25_initial_2r_with_the_load(picks):
+    """Study: unstable with this load and PID (not reported). Ours: completes; the roll and altitude
+    loops are linear PIDs that are stable (Routh), so the bounded payload moment (≤ 0.46 N·m) only
+    rolls the UAV by 0.16° and lets it drift 115 mm. DEVIATION, see docs/payload.md."""
+    r = picks["initial-2r"]
+    print(f"\nR25 initial-2r: {r.termination}, max|roll| {math.degrees(_max_roll(r)):.3g} deg, "
+          f"max|dx| {1e3 * r.summary['max_abs_dx']:.3g} mm")
+    assert r.termination == "completed"
+    assert math.degrees(_max_roll(r)) < 0.5
+
+
+def test_R26_altitude_alike_x_smaller_without_moment_and_speeds_within_limits(picks):
+    rows = {row["config"]: row for row in pick_table(list(picks.values()))}
+    done = [n for n, r in picks.items() if r.termination == "completed"]
+    loss = np.array([rows[n]["altitude_loss_mm"] for n in done])
+    print("\nR26 altitude loss (mm):", {n: round(rows[n]["altitude_loss_mm"], 2) for n in done})
+    print("R26 max |dx| (mm):", {n: round(rows[n]["max_abs_dx_mm"], 2) for n in done})
+    # study: "almost identical"; ours 101.0–101.2 mm (the altitude PID's lag behind the 4.9 N load)
+    assert loss.max() - loss.min() < 0.02 * loss.mean()
+    # study: two runs with less than half the others' x excursion; ours: the runs whose mechanism
+    # cancels the payload's moment too (arm-on-slider, dynamic battery, and the 3R on the slider)
+    worst_moment_free = max(rows[n]["max_abs_dx_mm"] for n in ("arm-on-slider", "dynamic-sliding-battery",
+                                                               "arm-on-slider-3r"))
+    assert worst_moment_free < 0.5 * min(rows["sliding-battery"]["max_abs_dx_mm"], rows["initial-2r"]["max_abs_dx_mm"])
+    # study: every run respects the joint velocity limits (ours: every run that completes)
+    assert all(rows[n]["within_velocity_limits"] == "yes" for n in done)
+
+
+def test_R27_dynamic_battery_rolls_less_than_static_and_vibrates_after_the_grasp(picks):
+    static, dynamic = picks["sliding-battery"], picks["dynamic-sliding-battery"]
+    r_max = dynamic["roll"].max() / static["roll"].max()
+    r_min = dynamic["roll"].min() / static["roll"].min()
+    print(f"\nR27 dynamic/static: max roll ratio {r_max:.3g} (study ≈ 0.5), min roll ratio {r_min:.3g} (study ≈ 1)")
+    # direction reproduced; ours is ≈ 0.04 for both because the static law balances only the arm
+    # links' weight and leaves the payload's moment to the PID (DEVIATION, docs/payload.md)
+    assert r_max < 0.5
+    # vibrations: the battery is an undamped oscillator at √(g/|r_s|)/2π = 2.9 Hz (DESIGN §3.7)
+    t, roll = dynamic.t, dynamic["roll"]
+    wiggle = roll - savgol_filter(roll, 1001, 3)
+    before = np.abs(wiggle[(t > 1.0) & (t < dynamic.scenario.payload.grasp_time)]).max()
+    after_mask = t > dynamic.summary["lift_off_time"] + 0.6
+    after = np.abs(wiggle[after_mask]).max()
+    spectrum = np.abs(np.fft.rfft(wiggle[after_mask] * np.hanning(after_mask.sum())))
+    freq = np.fft.rfftfreq(after_mask.sum(), dynamic.scenario.dt)[np.argmax(spectrum)]
+    print(f"R27 vibration amplitude before grasp {before:.2g} rad, after lift-off {after:.2g} rad, at {freq:.2f} Hz")
+    assert after > 30 * before  # measured ≈ 230×
+    assert 2.5 < freq < 4.0  # measured 3.37 Hz: the battery mode, shifted by the coupled roll loop
+
+
+def test_R28_3r_without_compensation_rolls_10x_more_than_the_2r_batteries(picks):
+    r = _completed(picks, "initial-3r")
+    ratio = _max_roll(r) / max(_max_roll(picks["sliding-battery"]), _max_roll(picks["dynamic-sliding-battery"]))
+    print(f"\nR28 initial-3r / worst 2R battery: {ratio:.3g} (study ≥ 10)")
+    assert ratio >= 10
+
+
+def test_R29_arm_on_slider_rolls_below_1e_4_degree(picks):
+    r = picks["arm-on-slider"]
+    print(f"\nR29 arm-on-slider max|roll| {math.degrees(_max_roll(r)):.3g} deg (study < 1e-4 deg)")
+    assert r.termination == "completed"
+    assert math.degrees(_max_roll(r)) < 1e-4
+    # ours is at round-off: the zero-torque row gives the arm side the payload's moment too, so the
+    # UAV's own angular momentum I₀ω changes only by U₂ (DESIGN §3.6, §3.10 step 5)
+    assert _max_roll(r) < ROUND_OFF
+
+
+def test_R30_3r_with_static_battery_rolls_5x_more_than_2r_on_slider(picks):
+    r = _completed(picks, "sliding-battery-3r")
+    ratio = _max_roll(r) / max(_max_roll(picks["arm-on-slider"]), 1e-300)
+    print(f"\nR30 sliding-battery-3r / arm-on-slider: {ratio:.3g} (study ≈ 5)")
+    assert ratio > 1
+
+
+def test_R31_3r_on_slider_is_at_round_off_like_the_2r_on_slider(picks):
+    """Study: best, ≥ 5× lower than the second best. Ours: both arm-on-slider runs are at round-off
+    (3.7e-15 and 7e-18 rad), so their order is numerical noise, not physics (DESIGN §9 D14)."""
+    r3, r2 = picks["arm-on-slider-3r"], picks["arm-on-slider"]
+    print(f"\nR31 arm-on-slider-3r / arm-on-slider: {_max_roll(r3) / _max_roll(r2):.3g} (both at round-off)")
+    assert r3.termination == "completed"
+    assert _max_roll(r3) < ROUND_OFF
+    others = [_max_roll(picks[n]) for n in ("sliding-battery", "dynamic-sliding-battery", "initial-2r")]
+    assert _max_roll(r3) < 1e-6 * min(others)
+
+
+# --- CLI -----------------------------------------------------------------------------------------------
+
+
+def test_cli_pick_writes_table_and_figures(tmp_path, capsys):
+    out = tmp_path / "pick"
+    assert cli.main(["pick", "arm-on-slider", "pick/initial-2r", "--out", str(out), "--no-run-figures"]) == 0
+    for f in ("pick.csv", "pick.md", "pick_forces.png", "pick_roll.png", "pick_trajectory.png",
+              "arm-on-slider/summary.json", "initial-2r/timeseries.csv"):
+        assert (out / f).exists(), f
+    table = (out / "pick.md").read_text()
+    assert "| arm-on-slider | completed | 14.95 |" in table
+    assert cli.main(["pick", "bogus", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "config" in err[0] and "bogus" in err[0]

@@ -15,6 +15,7 @@ accelerations, zero at k = 0), ``uav_momentum`` is I₀ω.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import dataclass
@@ -201,6 +202,27 @@ def test_dynamic_battery_oscillates_at_the_pendulum_frequency_of_r_s():
         model = model.with_body(link, mass=body.mass * 1e-3, inertia=body.inertia * 1e-3)
     assert battery_frequency(base.replace(model=model)) == pytest.approx(expected, rel=0.02)
     assert battery_frequency(base) == pytest.approx(1.125 * expected, rel=0.03)
+
+
+def vibration_growth(dt) -> float:
+    """Last over first eighth of max |qc_vel(dynamic) − qc_vel(static)| for the battery at
+    r_s = −0.01 m, 19 s figure-eight: the battery's own oscillation, growing or not."""
+    base = ab.preset("dynamic-sliding-battery", duration=19.0, dt=dt)
+    joint = base.model.body("battery").joint
+    model = base.model.with_body("battery", joint=dataclasses.replace(joint, origin=(0.0, -0.01)))
+    dynamic = ab.simulate(base.replace(model=model))
+    static = ab.simulate(ab.preset("sliding-battery", duration=19.0, dt=dt).replace(model=model))
+    assert dynamic.termination == static.termination == "completed"
+    eighths = np.array_split(np.abs(dynamic["qc_vel"] - static["qc_vel"]), 8)
+    return eighths[-1].max() / eighths[0].max()
+
+
+def test_dynamic_battery_near_the_cog_needs_a_finer_step():
+    """At r_s = −0.01 m (5 Hz) the discrete law (T lagged one step, explicit update) pumps
+    energy into the battery's oscillation: ×2100 over the 19 s run at Δt = 1 ms (roll 0.012°
+    instead of 3e-4°), ×2.4 at 0.25 ms. At the study's −0.03 m it does not grow (×1.0)."""
+    assert vibration_growth(1e-3) > 100
+    assert vibration_growth(2.5e-4) < 5
 
 
 # --- the body sets of DESIGN §9 D10 -------------------------------------------------------------

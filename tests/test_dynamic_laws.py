@@ -149,9 +149,10 @@ def test_every_law_is_exact_at_rest_from_its_first_step(name):
 def test_study_sign_of_the_dynamic_battery_diverges(duration):
     printed = ab.simulate(ab.preset("dynamic-sliding-battery", duration=duration,
                                     laws=(DynamicSlider("qc", sign=-1.0),)))
-    # crash (|roll| > 1.2 rad) at 0.81 s (19 s) and 0.68 s (10 s), the battery far off its slider
-    assert printed.termination == "crash" and printed.t[-1] < 1.5
-    assert np.abs(printed["qc"]).max() > 1.0
+    # ends (cause ee-error with the 5 mm default stop, crash without it) at 0.74 s (19 s) and
+    # 0.63 s (10 s), rolled 4.4° with the battery 0.8 m out, far beyond its ±0.125 m slider
+    assert printed.termination != "completed" and printed.t[-1] < 1.5
+    assert np.abs(printed["qc"]).max() > 0.5 and printed.summary["max_abs_roll_deg"] > 1.0
     derived = run("dynamic-sliding-battery", duration)
     assert derived.summary["max_abs_roll_deg"] < 0.01          # 4.4e-4, 1.5e-3 deg
     assert np.abs(derived["qc"]).max() < 0.125                  # the slider's range

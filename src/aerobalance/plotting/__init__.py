@@ -147,7 +147,7 @@ def joint_velocities_figure(result):
 
 def moments_figure(result):
     """Moments on the UAV about its CoG (study §3.1–3.3): arm, counterweight/wheel, total."""
-    other = "wheel" if wheel_joints(result.scenario) else "counterweight"
+    other = "wheel" if wheel_joints(result.scenario) else ", ".join(counterweight_bodies(result.scenario)) or "rest"
     arm, net = result["reaction_moment"], result["net_moment"]
     fig, (a1, a2) = panels(2, title(result, "Moments on the UAV about its CoG"))
     series(a1, result.t, [("arm (T)", arm), (f"{other}", net - arm, {"ls": "--"})], "moment (N·m)", None)

@@ -1,7 +1,8 @@
 """Figures, ``aerobalance compare`` and the r_s study (study §2.2, claim R4).
 
 The figure tests check that every expected PNG is written and is a real image; their
-readability was checked by eye on the 19 s runs of the study presets. The R4 test runs the study's seven r_s values.
+readability was checked by eye on the 19 s runs of the study presets. The R4 test runs the
+study's seven r_s values at 19 s and 10 s.
 """
 
 from __future__ import annotations

@@ -17,7 +17,8 @@ from .simulate import simulate
 # (key, header, format) of a comparison row; units are in the headers
 COLUMNS = (
     ("preset", "preset", "{}"),
-    ("duration_s", "T (s)", "{:g}"),
+    ("duration_s", "run (s)", "{:g}"),
+    ("trajectory_s", "trajectory (s)", "{:g}"),
     ("termination", "termination", "{}"),
     ("max_roll_deg", "max abs roll (deg)", "{:.4g}"),
     ("max_dx_mm", "max abs dx (mm)", "{:.4g}"),
@@ -52,6 +53,8 @@ def metrics(result) -> dict:
     return {
         "preset": s.name,
         "duration_s": s.run_duration,
+        # a scenario file's --duration changes the run length only, not its trajectory: show both
+        "trajectory_s": s.trajectory.duration,
         "termination": summary["termination"] if result.termination == "completed"
         else f"{summary['termination']} at {summary['simulated_time']:.2f} s",
         "max_roll_deg": summary["max_abs_roll_deg"],

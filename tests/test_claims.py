@@ -163,7 +163,10 @@ def test_r5_r6_pendulum_length_sets_the_ratios(duration, study):
     """Sensitivity: with a 0.15 m pendulum R5 holds at both durations and R6 is close to 2.
 
     Over 0.10–0.25 m the roll ratio rises from 1.42 to a peak of 2.8 (19 s) / 3.2 (10 s) at
-    0.21 m and falls to 1.78 / 1.99 at 0.25 m; the dx ratio runs 1.5 → 6.9 → 6.1.
+    0.21 m and falls to 1.78 / 1.99 at 0.25 m; the dx ratio runs 1.5 → 6.9 → 6.1. The study's
+    pendulum is as long as a link (thesis §2.3), and scaling links, pendulum, start and
+    figure-eight together (×0.6…×1.2) keeps our ratios (R5 1.74–1.78 at 19 s, R6 4.8–6.1), so
+    what matters is a pendulum shorter than the links, which the study's text does not say.
     """
     label = f"pendulum {SHORT_PENDULUM} m"
     r = roll("sliding-battery", duration) / roll("pendulum", duration, label, model=short_pendulum())

@@ -16,6 +16,7 @@ from .balancing.base import (ROW_COG, ROW_DYNAMIC_SLIDER, ROW_EE, ROW_PENDULUM, 
                              ROW_WHEEL, ROW_ZRT)
 from .dynamics import rnea_k, set_reaction_k
 from .kinematics import body_point_k, cog_jacobians_k, frames_k, momentum_matrix_k, point_jacobian_k, solve3_k
+from .model.compiled import CompiledModel
 
 CAUSES = ("completed", "non-finite", "singular", "crash", "joint-limit", "velocity-limit",
           "uav-translation", "ee-error")
@@ -484,10 +485,16 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
 @njit(cache=True, parallel=True)
 def run_batch_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, out,
                 status):
-    """Many runs of one model layout in parallel; run r uses the r-th slice of every stacked input."""
+    """Many runs of one array layout in parallel; run r uses the r-th slice of every stacked input.
+
+    Every argument of :func:`run_k` gets a leading run axis, the fields of ``cm`` included (so
+    masses, placements, limits and gains may differ per run); ``status[r]`` gets run r's result.
+    """
     for r in prange(ipar.shape[0]):
-        res = run_k(cm, tasks_i, tasks_f[r], sets, ipar[r], par[r], winv, qlo, qhi, vlim, traj_pos[r],
-                    traj_vel[r], qb0[r], qm0[r], out[r])
+        cmr = CompiledModel(cm.parent[r], cm.jtype[r], cm.qidx[r], cm.origin[r], cm.alpha[r], cm.mass[r],
+                            cm.inertia[r], cm.com[r], cm.ancestor[r], cm.gravity[r], cm.n_joints[r])
+        res = run_k(cmr, tasks_i[r], tasks_f[r], sets[r], ipar[r], par[r], winv[r], qlo[r], qhi[r], vlim[r],
+                    traj_pos[r], traj_vel[r], qb0[r], qm0[r], out[r])
         status[r, 0] = res[0]
         status[r, 1] = res[1]
         status[r, 2] = res[2]

@@ -19,6 +19,7 @@ or one after the other (``parallel=False``); both give identical results.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -55,10 +56,10 @@ class LineStop:
     time : float
         Stop time, s.
     cause : str
-        One of :data:`aerobalance.kernel.CAUSES`, or ``error`` when the line could not be set up
-        (its stop point is then NaN and it is left out of the area).
+        One of :data:`aerobalance.kernel.CAUSES`. A ``non-finite`` line may have a NaN stop
+        point; it is left out of the area.
     joint : str
-        The joint of a ``joint-limit`` or ``velocity-limit`` stop; for ``error``, the message.
+        The joint of a ``joint-limit`` or ``velocity-limit`` stop, else ``''``.
     distance : float
         Path length of the desired line at the stop, s(t), m.
     uav_x : float
@@ -178,25 +179,39 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
     base = scenario.replace(stops=stops or workspace_stops(scenario), duration=None, trajectory=profile)
     q0 = solve_start(base)
     angles = [360.0 * i / directions for i in range(directions)]
-    compiled, lines = [], [None] * directions
-    for i, a in enumerate(angles):
-        try:
-            compiled.append((i, compile_scenario(base.replace(trajectory=replace(profile, direction_deg=a)), q0)))
-        except ValueError as exc:  # recorded, the scan goes on
-            lines[i] = LineStop(a, float("nan"), float("nan"), 0.0, "error", str(exc), 0.0, 0.0, float("nan"))
-    ee0 = compiled[0][1].traj_pos[0] if compiled else (np.nan, np.nan)
+    compiled = compile_lines(base, angles, q0)
     results = _run_parallel(compiled, progress, chunk) if parallel else _run_serial(compiled, progress)
     names = scenario.model.joint_names
-    for (i, cs), (row, cause, detail, cond) in zip(compiled, results):
+    lines = []
+    for a, cs, (row, cause, detail, cond) in zip(angles, compiled, results):
         if row is None:  # stopped before its first step: at the start
             row = np.zeros(K.NCOL)
             row[[COL_X, COL_EE_X, COL_EE_Y]] = cs.qb0[0], cs.traj_pos[0, 0], cs.traj_pos[0, 1]
         t = float(row[COL_T])
-        lines[i] = LineStop(angles[i], float(row[COL_EE_X]), float(row[COL_EE_Y]), t, K.CAUSES[cause],
-                            names[detail] if 0 <= detail < len(names) else "",
-                            float(profile.distance(t)[0]), float(row[COL_X] - q0[0]), float(cond))
+        lines.append(LineStop(a, float(row[COL_EE_X]), float(row[COL_EE_Y]), t, K.CAUSES[cause],
+                              names[detail] if 0 <= detail < len(names) else "",
+                              float(profile.distance(t)[0]), float(row[COL_X] - q0[0]), float(cond)))
+    ee0 = compiled[0].traj_pos[0]
     return Scan(scenario.name, label, (float(ee0[0]), float(ee0[1])), tuple(lines), scenario.model,
                 tuple(float(v) for v in q0), profile)
+
+
+def compile_lines(base: Scenario, angles, q0) -> list:
+    """The compiled scenario of every line of ``base`` (whose trajectory is a :class:`Line`).
+
+    Compiled once; per direction only the sampled path changes (without a payload nothing else
+    in :func:`aerobalance.simulate.compile_scenario` depends on the trajectory).
+    """
+    profile = base.trajectory
+    if base.payload is not None:  # the payload's free height depends on the path: compile each
+        return [compile_scenario(base.replace(trajectory=replace(profile, direction_deg=a)), q0) for a in angles]
+    cs = compile_scenario(base.replace(trajectory=replace(profile, direction_deg=0.0)), q0)
+    s, ds, _ = profile.distance(np.arange(cs.ipar[K.I_NSTEPS] + 1) * base.dt)
+    out = []
+    for a in angles:
+        u = np.array([math.cos(math.radians(a)), math.sin(math.radians(a))])
+        out.append(replace(cs, traj_pos=cs.traj_pos[0] + np.outer(s, u), traj_vel=np.outer(ds, u)))
+    return out
 
 
 def _bar(total, progress):
@@ -207,7 +222,7 @@ def _bar(total, progress):
 def _run_serial(compiled, progress):
     out = []
     with _bar(len(compiled), progress) as bar:
-        for _, cs in compiled:
+        for cs in compiled:
             data, cause, detail, cond = run_compiled(cs)
             out.append((data[-1] if len(data) else None, cause, detail, cond))
             bar.update()
@@ -226,10 +241,8 @@ def _stack(group):
 def _run_parallel(compiled, progress, chunk):
     """All lines in compiled batches, parallel over the lines of a batch."""
     import numba
-    if not compiled:
-        return []
     chunk = chunk or 8 * numba.get_num_threads()
-    first = compiled[0][1]
+    first = compiled[0]
     n_rows = first.ipar[K.I_NSTEPS] + 1
     width = K.NCOL + 4 * first.cm.n_joints
     # one log for all batches: the kernel writes every row it reports, and untouched pages of a
@@ -238,7 +251,7 @@ def _run_parallel(compiled, progress, chunk):
     out = []
     with _bar(len(compiled), progress) as bar:
         for lo in range(0, len(compiled), chunk):
-            group = [cs for _, cs in compiled[lo:lo + chunk]]
+            group = compiled[lo:lo + chunk]
             cm, arrays = _stack(group)
             status = np.zeros((len(group), 4))
             K.run_batch_k(cm, *arrays, log[:len(group)], status)

@@ -19,7 +19,7 @@ from .. import kinematics as kin  # noqa: E402
 # the study's colours for the two causes it saw (magenta: joint position, blue: joint velocity)
 CAUSE_COLOURS = {"joint-limit": "#d0199f", "velocity-limit": "#1f4fd6", "uav-translation": "#2ca02c",
                  "ee-error": "#ff7f0e", "singular": "#d62728", "non-finite": "black", "crash": "#8c564b",
-                 "completed": "#7f7f7f", "error": "black"}
+                 "completed": "#7f7f7f"}
 JOINT_MARKERS = "os^Dvp"
 UAV_HALF_SPAN = 0.52    # m: DJI S1000 wheelbase 1045 mm / 2 (schematic outline only)
 BATTERY_BOX = (0.20, 0.07)  # m, the battery box of DESIGN §4 (ASSUMPTION)

@@ -106,7 +106,9 @@ class Result:
             "ee_max_error": _max_abs(ee_err),
             "max_abs_U2": _max_abs(self["U2"]),
             "max_abs_reaction_moment": _max_abs(self["reaction_moment"]),
-            "max_abs_net_moment": _max_abs(self["net_moment"]),
+            # from step 1: step 0 has zero accelerations by convention, so a law lagged by one
+            # step (the wheel, DESIGN §9 D7) shows the static moment there once
+            "max_abs_net_moment": _max_abs(self["net_moment"][1:]),
             "max_condition": _max_abs(self["cond"]),
             "max_joint_speed": {j: _max_abs(self[f"{j}_vel"]) for j in m.joint_names},
             "max_joint_acceleration": {j: _max_abs(self[f"{j}_acc"]) for j in m.joint_names},

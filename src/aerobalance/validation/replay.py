@@ -1,0 +1,344 @@
+"""Independent replay of a finished run in MuJoCo (DESIGN §8, issue 8; the study's Adams View check).
+
+The study validated each MATLAB configuration by re-simulating it in Adams View with the joint
+motions imposed and the UAV under its controller. :func:`replay` does the same in MuJoCo, an
+engine that shares none of our code (only the model, through :func:`~.mjcf.to_mjcf`):
+
+* **Joint motion.** Our scheme moves the joints piecewise linearly, q_{k+1} = q_k + Δt q̇_k
+  (DESIGN §3.10 step 6): q̇ is piecewise constant and q̈ a train of impulses, which no integrator
+  can follow. The replay follows the C² cubic spline (not-a-knot) through our samples q_k
+  instead: the smooth motion through exactly the joint positions our run visited. Its q̈ is
+  piecewise linear with knots on our grid, so with MuJoCo's step dividing Δt the RK4 stages never
+  straddle a knot and RK4 integrates it exactly. The difference to our run is then our first-order
+  scheme's O(Δt) error plus whatever the models disagree on, which is what we want to see.
+* **Computed torque.** At every integrator stage (MuJoCo's ``mjcb_control``, called in each
+  RK4 stage, so the controller is continuous in time rather than held over a step) the desired
+  joint accelerations a_m = q̈_d + K_d (q̇_d − q̇_m) + K_p (q_d − q_m) (ω_n = ``OMEGA_TRACK``)
+  are imposed with the base free: with MuJoCo's mass matrix M = [[M_bb, M_bm], [M_mb, M_mm]]
+  (``mj_fullM``) and bias forces h (``qfrc_bias``),
+  a_b = M_bb⁻¹ (F_b − h_b − M_bm a_m) and τ_m = M_mb a_b + M_mm a_m + h_m − F_m,
+  where F = (−U1 sin φ, U1 cos φ, U2, 0…) + Jᵀ F_payload. MuJoCo then computes the accelerations
+  from these forces with its own forward dynamics and integrates them.
+* **UAV control** (DESIGN §3.9) from MuJoCo's own UAV state, with our run's feed-forward mass and
+  preloaded roll integrator (``par[P_FF_MASS]``, ``par[P_IPHI0]`` of
+  :func:`~aerobalance.simulate.compile_scenario`): U1 = M g − k_Py (y − y₀) − k_Dy ẏ − k_Iy ∫(y − y₀),
+  U2 = −k_Pφ φ − k_Dφ φ̇ − k_Iφ ∫φ. The two integrals are MuJoCo activations (``dyntype=
+  "integrator"`` actuators of zero gain), so RK4 integrates them with the rest of the state.
+* **Payload** forces where the run has them: the ``payload_fx/fy`` columns (N), linearly
+  interpolated in time, applied at MuJoCo's end-effector as ``qfrc_applied = Jᵀ F``.
+* **Start:** our q₀, the joint velocities of the spline at t = 0 and the base velocity that makes
+  the momentum zero, as in our run (L₀ = 0).
+
+MuJoCo's state is sampled on our time grid and UAV x, y and roll are compared.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from numba import njit
+from scipy.interpolate import CubicSpline
+
+from .. import kernel as K
+from ..kinematics import solve3_k
+from ..model.core import Model, field_error
+from ..simulate import compile_scenario, simulate
+from . import mjcf
+
+OMEGA_TRACK = 200.0
+"""rad/s: natural frequency of the critically damped joint-error correction (K_p = ω², K_d = 2ω).
+With the computed torque exact it only removes round-off; ω h ≤ 0.1 keeps RK4 well inside its
+stability region for h ≤ 0.5 ms."""
+
+SHARE = 0.02
+"""Allowed difference as a share of our peak |roll|, |x − x₀|, |y − y₀| (issue 8)."""
+FLOOR_ROLL = 1e-4
+"""rad at Δt = 1 ms: absolute floor on the allowed roll difference, scaled by Δt/1 ms (DESIGN §9
+D14: where the roll itself is this small it is at the level of our first-order scheme's error)."""
+FLOOR_TRANSLATION = 1e-4
+"""m at Δt = 1 ms: the same floor for the UAV translation."""
+TRACKING_TOL = 1e-6
+"""rad or m: allowed joint tracking error of the replay."""
+COND_RESOLVED = 1e4
+"""Task-matrix condition (1/100 of the default ``singular`` stop) up to which a run is compared."""
+ACC_RESOLVED = 1e3
+"""rad/s² or m/s²: joint acceleration (our ``<joint>_acc``) up to which a run is compared.
+
+Near a singular configuration the redundant arms' joint velocities blow up or change sign from
+one step to the next (``sliding-battery-3r`` as first registered: 267 rad/s for the one step at
+t = 1.085 s, condition 1.3e5; a later ``initial-3r``: 47 rad/s with a sign change every few steps
+before 8.77 s, while the sampled condition stayed below 1e4). Our 1 ms samples do not resolve
+that motion and no smooth replay follows them, so :func:`validate` compares a run up to the first
+sample above either limit. Regular runs stay far below both (condition ≤ 200, joint
+accelerations ≤ 80 rad/s², the reaction wheel's being the largest), so for them nothing changes."""
+
+
+def allowed(peak: float, floor: float, dt: float) -> float:
+    """Allowed difference: ``max(SHARE · peak, floor · Δt / 1 ms)`` (units of ``peak``)."""
+    return max(SHARE * peak, floor * dt / 1e-3)
+
+
+@dataclass
+class Replay:
+    """A MuJoCo replay of one run, sampled on the run's time grid.
+
+    Attributes
+    ----------
+    t : ndarray
+        Time, s (our grid).
+    x, y, roll : ndarray
+        MuJoCo's UAV position (m) and roll (rad).
+    ours : dict of str to ndarray
+        Our run's ``x``, ``y``, ``roll`` on the same grid.
+    joints : dict of str to ndarray
+        MuJoCo's joint positions (rad or m).
+    metrics : dict
+        ``max_abs_droll`` (rad), ``droll_share`` (of our peak |roll| ``peak_roll``), likewise
+        ``dx``/``dy`` (m, shares of our peak |x − x₀|, |y − y₀|), ``joint_tracking_error``
+        (rad or m, max over joints and samples), the ``*_allowed`` tolerances and ``passed``.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    roll: np.ndarray
+    ours: dict[str, np.ndarray]
+    joints: dict[str, np.ndarray]
+    metrics: dict = field(default_factory=dict)
+
+
+def replay_mjcf(model: Model, timestep: float, integrator: str) -> str:
+    """:func:`~.mjcf.to_mjcf` plus the two PID integrators as zero-gain integrator actuators.
+
+    ``act[0] = ∫(y − y₀) dt`` (on the base y slide) and ``act[1] = ∫φ dt`` (on the roll hinge):
+    their ``ctrl`` is the integrand, their force is 0.
+    """
+    root = ET.fromstring(mjcf.to_mjcf(model, timestep, integrator))
+    actuators = root.find("actuator")
+    _, y_name, roll_name = mjcf.base_joint_names(model)
+    for name, joint in (("integral_y", y_name), ("integral_roll", roll_name)):
+        ET.SubElement(actuators, "general", name=name, joint=joint, dyntype="integrator",
+                      gaintype="fixed", gainprm="0", biastype="none")
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode") + "\n"
+
+
+@njit(cache=True)
+def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, ctrl, Mbb, rhs, ab):
+    """Generalized forces of one stage into ``ctrl`` (see the module docstring).
+
+    ``ref[0|1|2, j]`` are the desired joint positions, velocities, accelerations at stage j;
+    ``gains`` = (M g, k_Py, k_Dy, k_Iy, k_Pφ, k_Dφ, k_Iφ, y₀, K_p, K_d); ``idx`` maps our
+    coordinates to MuJoCo's dofs; ``qfe`` is the payload's generalized force (MuJoCo order).
+    """
+    n = idx.shape[0]
+    bx, by, br = idx[0], idx[1], idx[2]
+    phi = qpos[br]
+    u1 = gains[0] - gains[1] * (qpos[by] - gains[7]) - gains[2] * qvel[by] - gains[3] * act[0]
+    u2 = -gains[4] * phi - gains[5] * qvel[br] - gains[6] * act[1]
+    fb0 = -u1 * math.sin(phi)
+    fb1 = u1 * math.cos(phi)
+    am = np.empty(n - 3)
+    for i in range(3, n):
+        d = idx[i]
+        am[i - 3] = (ref[2, j, i - 3] + gains[9] * (ref[1, j, i - 3] - qvel[d])
+                     + gains[8] * (ref[0, j, i - 3] - qpos[d]))
+    # base rows: M_bb a_b = F_b − h_b − M_bm a_m
+    for r in range(3):
+        dr = idx[r]
+        s = qfe[dr] - bias[dr]
+        for i in range(3, n):
+            s -= M[dr, idx[i]] * am[i - 3]
+        rhs[r] = s
+        for c in range(3):
+            Mbb[r, c] = M[dr, idx[c]]
+    rhs[0] += fb0
+    rhs[1] += fb1
+    rhs[2] += u2
+    solve3_k(Mbb, rhs, ab)
+    ctrl[bx], ctrl[by], ctrl[br] = fb0, fb1, u2
+    for r in range(3, n):
+        dr = idx[r]
+        s = bias[dr] - qfe[dr]
+        for c in range(3):
+            s += M[dr, idx[c]] * ab[c]
+        for i in range(3, n):
+            s += M[dr, idx[i]] * am[i - 3]
+        ctrl[dr] = s
+    ctrl[n] = qpos[by] - gains[7]
+    ctrl[n + 1] = phi
+
+
+def _substep(dt: float, timestep: float) -> tuple[float, int]:
+    """MuJoCo's step h ≤ ``timestep`` that divides Δt, and the number of steps per Δt."""
+    per = max(1, math.ceil(dt / timestep - 1e-9))
+    return dt / per, per
+
+
+def replay(result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Model | None = None,
+           until: float | None = None) -> Replay:
+    """Replay a finished run in MuJoCo and compare the UAV's x, y and roll.
+
+    Parameters
+    ----------
+    result : Result
+        A finished run (any termination; the part that ran is replayed).
+    timestep : float, optional
+        Largest MuJoCo step, s (> 0); the step used is the largest h ≤ ``timestep`` that divides
+        the run's Δt, so that the RK4 stages stay between the spline's knots. Default 0.25 ms.
+    integrator : {'RK4', 'Euler', 'implicit', 'implicitfast'}, optional
+        MuJoCo's integrator. Default RK4.
+    model : Model, optional
+        The model MuJoCo simulates; default the run's own. A different one (same joints) shows
+        that the check can fail.
+    until : float, optional
+        Replay and compare only the samples up to this time, s (default: all that ran).
+
+    Returns
+    -------
+    Replay
+    """
+    if not (isinstance(timestep, (int, float)) and math.isfinite(timestep) and timestep > 0):
+        raise field_error("timestep", "> 0 s", timestep)
+    scenario = result.scenario
+    model = result.model if model is None else model
+    if model.joint_names != result.model.joint_names:
+        raise field_error("model.joints", f"the run's joints {list(result.model.joint_names)}",
+                          list(model.joint_names))
+    dt = scenario.dt
+    h, per = _substep(dt, timestep)
+    mjm = mujoco.MjModel.from_xml_string(replay_mjcf(model, h, integrator))
+    mjd = mujoco.MjData(mjm)
+    idx = mjcf.joint_qpos_indices(model, mjm)
+    t = result.t
+    if until is not None:
+        if not (isinstance(until, (int, float)) and until >= 0):
+            raise field_error("until", ">= 0 s", until)
+        t = t[t <= until + 1e-9 * dt]
+    n_samples = len(t)
+    names = model.joint_names
+    nj = len(names)
+
+    # desired joint motion at every stage time j·h/2 (RK4 evaluates at t, t + h/2, t + h)
+    ts = np.arange(2 * per * (n_samples - 1) + 1) * (h / 2)
+    ours = {k: v[:n_samples] for k, v in result.columns.items()}
+    qm = np.column_stack([ours[j] for j in names])
+    ref = np.zeros((3, len(ts), nj))
+    if n_samples >= 2:
+        spline = CubicSpline(t, qm, axis=0, bc_type="not-a-knot" if n_samples > 3 else "natural")
+        ref[0], ref[1], ref[2] = spline(ts), spline(ts, 1), spline(ts, 2)
+    else:
+        ref[0] = qm[0]
+
+    cs = compile_scenario(scenario, result.q0)
+    ctrl = scenario.controller
+    wn = OMEGA_TRACK
+    gains = np.array([cs.par[K.P_FF_MASS] * model.gravity, ctrl.altitude.kp, ctrl.altitude.kd,
+                      ctrl.altitude.ki, ctrl.roll.kp, ctrl.roll.kd, ctrl.roll.ki, result.q0[1],
+                      wn * wn, 2.0 * wn])
+
+    payload = None
+    if np.any(ours["payload_fx"]) or np.any(ours["payload_fy"]):
+        point = model.point(scenario.ee_point)
+        fx = np.interp(ts, t, ours["payload_fx"])
+        fy = np.interp(ts, t, ours["payload_fy"])
+        payload = (mjm.site(point.name).id, fx, fy, np.zeros((3, mjm.nv)))
+
+    # start: our q₀, the spline's joint velocities, base velocity with zero momentum (L₀ = 0)
+    mjd.qpos[idx] = result.q0
+    vel = np.concatenate([[0.0, 0.0, 0.0], ref[1, 0]])
+    mjd.qvel[idx] = vel
+    mujoco.mj_forward(mjm, mjd)
+    M = np.zeros((mjm.nv, mjm.nv))
+    mujoco.mj_fullM(mjm, mjd, M)
+    Mo = M[np.ix_(idx, idx)]
+    vel[:3] = -np.linalg.solve(Mo[:3, :3], Mo[:3, 3:] @ vel[3:])
+    mjd.qvel[idx] = vel
+    mjd.act[:] = (0.0, cs.par[K.P_IPHI0])
+
+    views = (mjd.qfrc_bias, mjd.qpos, mjd.qvel, mjd.act)
+    qfe = mjd.qfrc_applied
+    scratch = (mjd.ctrl, np.zeros((3, 3)), np.zeros(3), np.zeros(3))
+    half = h / 2
+
+    def control(m, d):
+        j = int(round(d.time / half))
+        mujoco.mj_fullM(m, d, M)
+        if payload is not None:
+            site, fx, fy, jac = payload
+            mujoco.mj_jacSite(m, d, jac, None, site)
+            qfe[:] = jac[0] * fx[j] + jac[1] * fy[j]
+        _control_k(M, *views, qfe, ref, j, gains, idx, *scratch)
+
+    out = np.zeros((n_samples, mjm.nq))
+    out[0] = mjd.qpos
+    mujoco.set_mjcb_control(control)
+    try:
+        for k in range(1, n_samples):
+            for _ in range(per):
+                mujoco.mj_step(mjm, mjd)
+            out[k] = mjd.qpos
+    finally:
+        mujoco.set_mjcb_control(None)
+
+    q = out[:, idx]
+    rep = Replay(t=t.copy(), x=q[:, 0], y=q[:, 1], roll=q[:, 2],
+                 ours={k: ours[k].copy() for k in ("x", "y", "roll")},
+                 joints={n: q[:, 3 + i] for i, n in enumerate(names)})
+    rep.metrics = compare(rep, result.q0, dt)
+    rep.metrics.update(timestep=h, integrator=integrator, dt=dt, steps=int(n_samples),
+                       simulated_time=float(t[-1]) if n_samples else 0.0,
+                       termination=result.termination, run_end=float(result.t[-1]), scenario=scenario.name,
+                       joint_tracking_by_joint={n: float(np.max(np.abs(rep.joints[n] - ours[n])))
+                                                for n in names})
+    rep.metrics["joint_tracking_error"] = max(rep.metrics["joint_tracking_by_joint"].values(), default=0.0)
+    rep.metrics["passed"] = rep.metrics["passed"] and rep.metrics["joint_tracking_error"] <= TRACKING_TOL
+    return rep
+
+
+def resolved_until(result, cond_limit: float = COND_RESOLVED, acc_limit: float = ACC_RESOLVED) -> float | None:
+    """Time of the last sample before the task matrix's condition exceeds ``cond_limit`` or a
+    joint's acceleration exceeds ``acc_limit`` (rad/s² or m/s²), s; None when neither happens
+    (the whole run is compared)."""
+    acc = np.column_stack([result[f"{j}_acc"] for j in result.model.joint_names])
+    bad = (result["cond"] > cond_limit) | np.any(np.abs(acc) > acc_limit, axis=1)
+    over = np.nonzero(bad)[0]
+    if not len(over):
+        return None
+    return float(result.t[max(over[0] - 1, 0)])
+
+
+def validate(scenario, timestep: float = 2.5e-4, integrator: str = "RK4", full: bool = False):
+    """Simulate a scenario and replay it in MuJoCo: ``(result, replay)``.
+
+    The replay covers the samples up to :func:`resolved_until` (all of them with ``full``);
+    ``replay.metrics['resolved_until']`` says where the comparison stopped (None: the whole run).
+    """
+    result = simulate(scenario)
+    until = None if full else resolved_until(result)
+    rep = replay(result, timestep, integrator, until=until)
+    rep.metrics["resolved_until"] = until
+    return result, rep
+
+
+def compare(rep: Replay, q0, dt: float) -> dict:
+    """Differences of MuJoCo's x, y, roll from ours: max, share of our peak, allowed, passed."""
+    m = {}
+    ok = True
+    for key, ref, floor in (("roll", 0.0, FLOOR_ROLL), ("x", q0[0], FLOOR_TRANSLATION),
+                            ("y", q0[1], FLOOR_TRANSLATION)):
+        ours = rep.ours[key]
+        diff = float(np.max(np.abs(getattr(rep, key) - ours)))
+        peak = float(np.max(np.abs(ours - ref)))
+        tag = "roll" if key == "roll" else key
+        m[f"max_abs_d{tag}"] = diff
+        m[f"peak_{tag}"] = peak
+        m[f"d{tag}_share"] = diff / peak if peak > 0 else math.inf
+        m[f"d{tag}_allowed"] = allowed(peak, floor, dt)
+        ok = ok and diff <= m[f"d{tag}_allowed"]
+    m["passed"] = ok
+    return m

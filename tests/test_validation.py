@@ -1,0 +1,174 @@
+"""Independent validation in MuJoCo (issue 8; the study's Adams View check): replay every preset.
+
+Each registered preset (``preset_names()``, so a preset that lands later is validated too) runs
+its 10 s figure-eight (the picking presets their own 20 s path, with the payload force); MuJoCo
+replays the joint motion with the UAV under the same PID law, and UAV x, y and roll must agree:
+
+* max |Δroll| ≤ 2 % of our peak |roll|, or ≤ 1e-4 rad · Δt/1 ms where the roll itself is that
+  small (DESIGN §9 D14: there the difference is our first-order scheme's O(Δt) error, and it
+  halves with Δt, see ``test_difference_is_first_order_in_dt``); the translation likewise (m);
+* the replay's joint tracking error ≤ 1e-6 rad or m.
+
+A run is compared up to the first sample whose task-matrix condition exceeds 1e4 or whose joint
+accelerations exceed 1e3 rad/s² or m/s² (all of it for every preset that stays regular: condition
+≤ 200, accelerations ≤ 80). Beyond that the 3R zero-reaction-torque presets blow up or chatter
+near a singular configuration (joint velocities changing sign from step to step, one step at
+267 rad/s in ``sliding-battery-3r`` as first registered), which no smooth replay follows;
+``test_unresolved_part_does_not_validate`` shows that part fails, so the window is needed and
+not a loosened tolerance.
+
+MuJoCo steps at 0.5 ms here (the CLI default is 0.25 ms): replays at 0.5 and 0.125 ms differ by
+< 5e-11 rad or m (measured on initial-2r, reaction-wheel, dynamic-sliding-battery and
+pick/sliding-battery), six orders below the tolerances, at half the cost.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+
+import mujoco
+import numpy as np
+import pytest
+
+from aerobalance import cli, preset, preset_names, simulate
+from aerobalance.balancing import ZeroReactionTorque
+from aerobalance.results import Result
+from aerobalance.scenario import Solver, Start, Stops
+from aerobalance.validation import replay as rp
+
+TIMESTEP = 5e-4   # s, MuJoCo RK4 step of the tests (see the module docstring)
+SHARE = 0.02      # of our peak (issue 8)
+FLOOR = 1e-4      # rad or m at Δt = 1 ms, scaled by Δt (DESIGN §9 D14)
+TRACKING = 1e-6   # rad or m (issue 8)
+COND = 1e4        # task-matrix condition up to which a run is compared
+ACC = 1e3         # rad/s² or m/s²: joint acceleration up to which a run is compared
+
+
+@lru_cache(maxsize=None)
+def validated(name: str):
+    return rp.validate(preset(name, duration=10.0), TIMESTEP)
+
+
+def peaks(result, n: int):
+    """Our peak |roll|, |x − x₀|, |y − y₀| over the first n samples."""
+    return {"roll": np.abs(result["roll"][:n]).max(), "x": np.abs(result["x"][:n] - result.q0[0]).max(),
+            "y": np.abs(result["y"][:n] - result.q0[1]).max()}
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_replay_agrees_with_mujoco(name):
+    result, rep = validated(name)
+    n = len(rep.t)
+    floor = FLOOR * result.scenario.dt / 1e-3
+    assert np.array_equal(rep.t, result.t[:n])
+    acc = np.abs(np.column_stack([result[f"{j}_acc"] for j in result.model.joint_names]))
+    regular = (result["cond"] <= COND) & (acc.max(axis=1) <= ACC)
+    assert regular[:n].all()
+    assert n == len(result.t) or not regular[n], "compared up to the first irregular sample"
+    for key, peak in peaks(result, n).items():
+        diff = np.abs(getattr(rep, key) - result[key][:n]).max()
+        assert diff == pytest.approx(rep.metrics[f"max_abs_d{key}"], abs=0.0)
+        assert diff <= max(SHARE * peak, floor), f"{name}: max |Δ{key}| {diff:.3e} (our peak {peak:.3e})"
+    for j in result.model.joint_names:
+        err = np.abs(rep.joints[j] - result[j][:n]).max()
+        assert err <= TRACKING, f"{name}: joint {j} tracked to {err:.2e}"
+    assert rep.metrics["passed"]
+
+
+@pytest.mark.parametrize("name, body", [("initial-2r", "link2"), ("sliding-battery", "link2"),
+                                        ("reaction-wheel", "link1"), ("arm-on-slider", "link1")])
+def test_a_wrong_model_fails(name, body):
+    """A link 10 % heavier in our run only (MuJoCo keeps the true model): the roll check fails."""
+    scenario = preset(name, duration=10.0)
+    true = scenario.model
+    wrong = true.with_body(body, mass=1.1 * true.body(body).mass)
+    rep = rp.replay(simulate(scenario.replace(model=wrong)), TIMESTEP, model=true)
+    m = rep.metrics
+    assert not m["passed"]
+    assert m["max_abs_droll"] > 3 * m["droll_allowed"], m["max_abs_droll"]
+
+
+def test_unresolved_part_does_not_validate():
+    """Past the window a run that blows up fails its replay, so the window is needed.
+
+    The 3R arm on the study's full zero-torque row from the square start reaches a singular
+    configuration at 1.7 s of the 10 s figure-eight (DESIGN §9 D9); with the ``singular`` stop
+    off it goes on, joints at thousands of rad/s, and MuJoCo's replay leaves ours."""
+    scenario = preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), solver=Solver(),
+                      start=Start(guess=(("q1", 0.3), ("q2", 0.8), ("q3", 0.5))),
+                      stops=Stops(condition_limit=1e12)).replace(duration=3.0)
+    result, rep = rp.validate(scenario, TIMESTEP)
+    until = rp.resolved_until(result)
+    assert until is not None and until < 2.0 < result.t[-1]
+    full = rp.replay(result, TIMESTEP)
+    assert rep.metrics["passed"] and not full.metrics["passed"]
+    worst = np.argmax(np.abs(full.roll - result["roll"]))
+    assert full.t[worst] > until
+
+
+@pytest.mark.parametrize("name", ["initial-2r", "reaction-wheel", "arm-on-slider"])
+def test_difference_is_first_order_in_dt(name):
+    """DESIGN §9 D14: halving our Δt halves the difference (first order), for x, y and roll.
+
+    reaction-wheel and arm-on-slider are the presets whose roll is at the scheme's error level."""
+    diffs = []
+    for dt in (1e-3, 5e-4):
+        _, rep = rp.validate(preset(name, duration=10.0).replace(dt=dt), TIMESTEP)
+        diffs.append(np.array([rep.metrics[f"max_abs_d{k}"] for k in ("roll", "x", "y")]))
+    ratio = diffs[0] / diffs[1]
+    assert np.all((ratio > 1.8) & (ratio < 2.2)), ratio
+
+
+def test_payload_force_enters_the_replay():
+    """Replaying a picking run without its payload force fails; with it, it passes."""
+    name = "pick/sliding-battery"
+    if name not in preset_names():
+        pytest.skip("no picking presets")
+    result, rep = validated(name)
+    assert rep.metrics["passed"] and np.any(result["payload_fy"] != 0)
+    result.columns["payload_fx"] = np.zeros_like(result["payload_fx"])
+    result.columns["payload_fy"] = np.zeros_like(result["payload_fy"])
+    try:
+        assert not rp.replay(result, TIMESTEP).metrics["passed"]
+    finally:
+        validated.cache_clear()  # the cached result was changed
+
+
+def test_held_arm_stays_level():
+    """The arm held at its balanced start: MuJoCo's UAV stays level, because the replay preloads
+    the roll integrator as our run does (DESIGN §9 D3; for initial-2r it holds the arm's static
+    gravity moment, 0.078 N·m) and starts at rest."""
+    r = simulate(preset("initial-2r").replace(duration=0.5))
+    cols = dict(r.columns)
+    for i, j in enumerate(r.model.joint_names):
+        cols[j] = np.full_like(cols[j], r.q0[3 + i])
+    still = rp.replay(Result(r.scenario, r.q0, cols, r.termination), TIMESTEP)
+    assert np.abs(still.roll).max() < 1e-12 and np.abs(still.x).max() < 1e-12
+
+
+def test_bad_arguments():
+    result, _ = validated("initial-2r")
+    with pytest.raises(ValueError, match="timestep"):
+        rp.replay(result, timestep=0.0)
+    with pytest.raises(ValueError, match="model.joints"):
+        rp.replay(result, model=preset("sliding-battery").model)
+    with pytest.raises(ValueError, match="integrator"):
+        rp.replay(result, integrator="rk4")
+
+
+def test_cli_validate_and_export(tmp_path, capsys):
+    out = tmp_path / "v"
+    assert cli.main(["validate", "initial-2r", "--duration", "1", "--dt-study", "--out", str(out)]) == 0
+    rows = json.loads((out / "validate.json").read_text())
+    assert rows[0]["preset"] == "initial-2r" and rows[0]["passed"]
+    study = json.loads((out / "dt_study.json").read_text())
+    assert [r["dt_ms"] for r in study] == [1.0, 0.5, 0.25]
+    for f in ("validate.md", "dt_study.md", "validation_initial-2r.png", "validation_dt_study.png"):
+        assert (out / f).stat().st_size > 0
+    assert "initial-2r" in capsys.readouterr().out
+    assert cli.main(["validate", "--out", str(out)]) == 2  # neither a preset nor --all
+    xml = tmp_path / "m.xml"
+    assert cli.main(["export-mjcf", "reaction-wheel", "--out", str(xml)]) == 0
+    m = mujoco.MjModel.from_xml_path(str(xml))
+    assert m.nq == 3 + preset("reaction-wheel").model.n_joints

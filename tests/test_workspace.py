@@ -242,17 +242,22 @@ def test_r14_only_joint_position_and_velocity_limits_stop_the_study_runs(study_c
         assert max(abs(x.uav_x) for x in s.lines) < 0.02
 
 
-def test_r14_our_singular_stops_are_the_study_velocity_limit_stops(study, study_criteria):
-    """With our condition limit on, some arm-on-slider lines end ``singular``: the task matrix
+def test_r14_our_singular_stops_are_the_study_velocity_limit_stops(study_criteria):
+    """With a condition limit of 1e4, some arm-on-slider lines end ``singular``: the task matrix
     (end-effector rows + zero-torque row) nears a singularity, and the study's velocity limit is
     met 1–22 ms later, 0.1–2.2 mm further on (docs/workspace.md): the same stop, named earlier."""
-    for key, s in study.items():
-        for x, y in zip(s.lines, study_criteria[key].lines):
+    sc = preset("arm-on-slider")
+    stops = dataclasses.replace(workspace_stops(sc), condition_limit=1e4)
+    n_singular = 0
+    for speed in ("slow", "fast"):
+        for x, y in zip(scan(sc, speed=speed, stops=stops).lines, study_criteria[("arm-on-slider", speed)].lines):
             if x.cause == "singular":
+                n_singular += 1
                 assert y.cause == "velocity-limit"
                 assert 0 < y.time - x.time <= 0.025 and math.dist((x.x, x.y), (y.x, y.y)) < 2.5e-3, (x, y)
             else:
                 assert x == y
+    assert n_singular == 16   # 12 slow, 4 fast, all in the directions −6° to 66°
 
 
 def test_r14_workspace_is_asymmetric(study):

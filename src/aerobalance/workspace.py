@@ -84,7 +84,8 @@ class Scan:
     """One workspace scan: a scenario, a speed profile and its lines, ordered by direction.
 
     ``start`` is the end-effector start point (m), ``q0`` the balanced start (x, y, φ, q_m) of
-    ``model``, for drawing the UAM; ``profile`` the line profile (its direction is per line).
+    ``model``, for drawing the UAM; ``profile`` the line profile (its direction is per line);
+    ``stops`` the stop criteria used.
     """
 
     scenario: str
@@ -94,6 +95,7 @@ class Scan:
     model: Model = field(repr=False, compare=False, default=None)
     q0: tuple[float, ...] = ()
     profile: Line | None = None
+    stops: Stops | None = None
 
     @property
     def area(self) -> float:
@@ -193,7 +195,7 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
                               float(profile.distance(t)[0]), float(row[COL_X] - q0[0]), float(cond)))
     ee0 = compiled[0].traj_pos[0]
     return Scan(scenario.name, label, (float(ee0[0]), float(ee0[1])), tuple(lines), scenario.model,
-                tuple(float(v) for v in q0), profile)
+                tuple(float(v) for v in q0), profile, base.stops)
 
 
 def compile_lines(base: Scenario, angles, q0) -> list:

@@ -54,7 +54,7 @@ def run(args) -> int:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    (out / "workspace.md").write_text(areas_markdown(scans, ee_error, max_time))
+    (out / "workspace.md").write_text(areas_markdown(scans))
     workspace_figure(scans, out / "workspace.png")
     for s in scans:
         print(f"{s.scenario:26s} {s.speed:5s} area {s.area:.4f} m²  " +
@@ -66,14 +66,25 @@ def run(args) -> int:
     return 0
 
 
-def areas_markdown(scans, ee_error, max_time) -> str:
-    """The areas table (Markdown) with the stop-cause counts of every scan."""
+def _criteria(s) -> str:
+    st = s.stops
+    return (f"joint position and velocity limits, UAV translation {st.uav_translation or 'off'} m, "
+            f"EE error {st.ee_error or 'off'} m, condition number {st.condition_limit:g}, longest line "
+            f"{s.profile.time:g} s")
+
+
+def areas_markdown(scans) -> str:
+    """The areas table (Markdown): whole outline, its upper and lower halves, stop causes."""
+    criteria = list(dict.fromkeys(_criteria(s) for s in scans))
     lines = ["# Workspace scans (study §3.4)", "",
-             f"Stops: joint position and velocity limits, UAV horizontal translation 0.02 m, "
-             f"end-effector error {ee_error if ee_error else 'off'} m, singular task matrix; "
-             f"longest line {max_time:g} s.", "",
-             "| scenario | speed | lines | enclosed area (m²) | stop causes |", "|---|---|---|---|---|"]
+             "Upper and lower: the parts of the outline swept by the directions 0–180° and 180–360°."]
+    if len(criteria) == 1:
+        lines += ["", f"Stops: {criteria[0]}."]
+    lines += ["", "| scenario | speed | lines | area (m²) | upper (m²) | lower (m²) | stop causes |"
+              + (" stops |" if len(criteria) > 1 else ""),
+              "|---|---|---|---|---|---|---|" + ("---|" if len(criteria) > 1 else "")]
     for s in scans:
         causes = ", ".join(f"{k} ×{v}" for k, v in s.counts().items())
-        lines.append(f"| {s.scenario} | {s.speed} | {len(s.lines)} | {s.area:.4f} | {causes} |")
+        lines.append(f"| {s.scenario} | {s.speed} | {len(s.lines)} | {s.area:.4f} | {s.sector_area(0, 180):.4f} | "
+                     f"{s.sector_area(180, 360):.4f} | {causes} |" + (f" {_criteria(s)} |" if len(criteria) > 1 else ""))
     return "\n".join(lines) + "\n"

@@ -90,7 +90,7 @@ def _panel(ax, scan, markers):
         joint = s.joint if s.cause in ("joint-limit", "velocity-limit") else ""
         label = f"{s.cause} {joint}".strip()
         marker = JOINT_MARKERS[markers[joint] % len(JOINT_MARKERS)] if joint else "X"
-        h, = ax.plot(s.x, s.y, marker, ms=6, mfc=CAUSE_COLOURS.get(s.cause, "black"), mec="white", mew=0.5,
+        h, = ax.plot(s.x, s.y, marker, ms=6 if joint else 7.5, mfc=CAUSE_COLOURS.get(s.cause, "black"), mec="white", mew=0.5,
                      ls="none", zorder=7, label=label)
         handles.setdefault(label, h)
     sx, sy = scan.start

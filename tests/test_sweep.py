@@ -158,6 +158,21 @@ def test_batch_kernel_matches_single_runs_bit_for_bit():
         assert (cause, detail, cond) == (rcause, rdetail, rcond)
 
 
+def test_chunk_results_do_not_depend_on_how_runs_are_batched(monkeypatch):
+    """A log budget below one run puts every run in its own batch call: same records."""
+    spec = sweep.spec_from_dict({"base": "sliding-battery", "duration": 1,
+                                 "parameters": [{"path": MASS, "values": [1.5, 2.5, 3.5]}]})
+    runs = [(r.index, r.run_id, r.values) for r in spec.runs()]
+    calls = []
+    batch = sweep.run_batch
+    monkeypatch.setattr(sweep, "run_batch", lambda compiled: calls.append(len(compiled)) or batch(compiled))
+    together = sweep.run_chunk(spec.base_dict, runs, spec.metrics)
+    monkeypatch.setattr(sweep, "LOG_BUDGET", 1.0)
+    assert sweep.run_chunk(spec.base_dict, runs, spec.metrics) == together
+    assert calls == [3, 1, 1, 1]
+    assert len({rec["metrics"]["max_abs_dx"] for rec in together}) == 3
+
+
 def test_failed_and_diverged_runs_are_recorded_and_do_not_stop_the_sweep(tmp_path):
     """Mass −1 fails validation (termination 'error', the message names the field); a negative
     roll gain destabilises the UAV (it crashes); the other runs complete."""

@@ -49,6 +49,7 @@ DEFAULT_METRICS = ("max_abs_roll_deg", "max_abs_dx", "max_abs_dy", "ee_max_error
 MODES = ("grid", "zip")
 RECORD = "runs.jsonl"
 TABLE = "results"
+LOG_BUDGET = 256e6  # bytes of kernel log per batch call (16 × 19 s runs of a 3-joint model: 95 MB)
 FAILED = "error"  # termination of a run that could not be built, started or simulated
 _SPEC_KEYS = {"name", "description", "base", "duration", "mode", "metrics", "parameters"}
 _SOURCES = ("values", "range", "random")
@@ -375,6 +376,22 @@ def _layout(c) -> tuple:
     return (c.cm.parent.shape[0], c.cm.n_joints, c.tasks_i.shape[0], c.sets.shape[0])
 
 
+def _batches(group):
+    """Split a group of (record, scenario, q0, compiled) so one batch's log stays within :data:`LOG_BUDGET`."""
+    from . import kernel as K
+    batch, size = [], 0.0
+    for item in group:
+        c = item[3]
+        need = 8.0 * (c.ipar[K.I_NSTEPS] + 1) * (K.NCOL + 4 * c.cm.n_joints)
+        if batch and size + need > LOG_BUDGET:
+            yield batch
+            batch, size = [], 0.0
+        batch.append(item)
+        size += need
+    if batch:
+        yield batch
+
+
 def _metric(value):
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
@@ -416,8 +433,8 @@ def _run_chunk(base_dict, runs, metrics):
     groups: dict[tuple, list] = {}
     for item in ready:
         groups.setdefault(_layout(item[3]), []).append(item)
-    for group in groups.values():
-        for (rec, scenario, q0, _), (data, cause, detail, cond) in zip(group, run_batch([g[3] for g in group])):
+    for batch in (b for group in groups.values() for b in _batches(group)):
+        for (rec, scenario, q0, _), (data, cause, detail, cond) in zip(batch, run_batch([b[3] for b in batch])):
             try:
                 summary = flatten(Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond).summary)
                 rec["metrics"] = {m: _metric(summary.get(m)) for m in metrics}

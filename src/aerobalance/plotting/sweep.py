@@ -1,12 +1,14 @@
 """Sweep figures: each metric against each swept parameter (one PNG per metric).
 
 With one swept parameter a metric is a curve over it. With more (a grid), the runs that share
-the other parameters' values form one curve each, up to :data:`MAX_CURVES` (else a scatter).
+the other parameters' values form one curve each, up to :data:`MAX_CURVES` (else a scatter
+coloured by the first other parameter).
 Runs that did not complete are marked ×, labelled with their termination cause.
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -47,8 +49,10 @@ def metric_figure(table: dict, paths, metric: str, title: str = ""):
                 label = ", ".join(f"{p} = {v:g}" if isinstance(v, float) else f"{p} = {v}"
                                   for p, v in zip(others, key)) or "_"
                 ax.plot(x[idx], y[idx], marker="o", ms=4, color=f"C{g}", label=label)
-        else:
-            ax.scatter(x, y, s=10, c="C0", alpha=0.6, label="runs")
+        else:  # too many curves: colour the runs by the first other parameter
+            colour, _ = _axis(table[others[0]])
+            dots = ax.scatter(x, y, s=14, c=colour, cmap="viridis", alpha=0.8)
+            fig.colorbar(dots, ax=ax, label=others[0])
         for c, cause in enumerate(sorted({t for t in term if t != "completed"})):
             idx = [i for i, t in enumerate(term) if t == cause]
             ax.plot(x[idx], np.nan_to_num(y[idx], nan=np.nanmin(y) if np.isfinite(y).any() else 0.0),
@@ -65,8 +69,12 @@ def metric_figure(table: dict, paths, metric: str, title: str = ""):
     return fig
 
 
+def _file_stem(metric: str) -> str:
+    return re.sub(r"\W+", "_", metric).strip("_")
+
+
 def sweep_figures(table: dict, paths, metrics, out_dir, title: str = "") -> list[Path]:
-    """Write ``<metric>.png`` for every numeric metric of the table into ``out_dir``."""
+    """Write ``<metric>.png`` (``joint_range.qc[1]`` → ``joint_range_qc_1.png``) for every numeric metric."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if not table["run_id"]:
@@ -74,5 +82,5 @@ def sweep_figures(table: dict, paths, metrics, out_dir, title: str = "") -> list
     files = []
     for metric in metrics:
         if metric in table and _numeric(table[metric]) and any(v is not None for v in table[metric]):
-            files.append(save(metric_figure(table, paths, metric, title), out / f"{metric.replace('.', '_')}.png"))
+            files.append(save(metric_figure(table, paths, metric, title), out / f"{_file_stem(metric)}.png"))
     return files

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 
 
@@ -30,7 +31,9 @@ def run(args) -> int:
     out = Path(args.out or Path("out") / "sweeps" / spec.name)
     done = run_sweep(spec, out, executor=args.executor, workers=args.workers, address=args.address,
                      chunk_size=args.chunk, progress=not args.no_progress, plots=not args.no_plots)
-    print(f"{spec.name}: {done.total} runs, {done.computed} computed now, {done.total - done.computed} from the "
-          f"record; {done.failed} failed")
+    causes = Counter(done.table["termination"])
+    ends = ", ".join(f"{n} {cause}" for cause, n in sorted(causes.items(), key=lambda kv: -kv[1]))
+    print(f"{spec.name}: {done.total} runs ({ends}); {done.computed} computed now, "
+          f"{done.total - done.computed} read from the record")
     print(f"wrote {out}/ ({', '.join(p.name for p in done.files[:2])}, record runs.jsonl)")
     return 0

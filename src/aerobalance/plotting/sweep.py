@@ -16,6 +16,7 @@ import numpy as np
 from . import PANEL, plt, save
 
 MAX_CURVES = 8
+CAUSE_COLOURS = ("red", "black", "magenta", "saddlebrown")  # × markers of runs that ended early
 
 
 def _numeric(col) -> bool:
@@ -56,7 +57,7 @@ def metric_figure(table: dict, paths, metric: str, title: str = ""):
         for c, cause in enumerate(sorted({t for t in term if t != "completed"})):
             idx = [i for i, t in enumerate(term) if t == cause]
             ax.plot(x[idx], np.nan_to_num(y[idx], nan=np.nanmin(y) if np.isfinite(y).any() else 0.0),
-                    ls="none", marker="x", ms=9, mew=2, color=f"C{MAX_CURVES + c}",
+                    ls="none", marker="x", ms=9, mew=2, color=CAUSE_COLOURS[c % len(CAUSE_COLOURS)],
                     label=f"ended: {cause} ({len(idx)})")
         if labels:
             ax.set_xticks(range(len(labels)), labels)

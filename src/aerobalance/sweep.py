@@ -400,16 +400,17 @@ def _metric(value):
     return value
 
 
-def run_chunk(base_dict: dict, runs: list[tuple[int, str, dict]], metrics: tuple[str, ...],
-              threads: int = 1) -> list[dict]:
+def run_chunk(base_dict: dict, runs: list[tuple[int, str, dict]], metrics: tuple[str, ...]) -> list[dict]:
     """Simulate a chunk of runs and return their records (one dict per run, in order).
 
     ``runs`` holds (index, run id, {path: value}). A run that cannot be built, started or
-    simulated gets termination ``'error'`` and its message; it never stops the chunk.
+    simulated gets termination ``'error'`` and its message; it never stops the chunk. The batch
+    call runs on one thread: the parallelism is across workers, each of which also does Python
+    work (start solves, summaries) that threads could not share.
     """
     import numba
     before = numba.get_num_threads()
-    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    numba.set_num_threads(1)
     try:
         return _run_chunk(base_dict, runs, metrics)
     finally:

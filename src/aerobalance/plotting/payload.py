@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 DPI = 100
+ROUND_OFF_RAD = 1e-12  # below this a roll is numerical noise (states ~0.1–1, ~2e4 steps of 1e-16)
 GRASP_STYLE = dict(color="0.2", ls=":", lw=1.0)
 LIFT_STYLE = dict(color="tab:green", ls="--", lw=1.0)
 
@@ -103,6 +104,8 @@ def roll_figure(results):
             ax.legend(fontsize="x-small", loc="lower left")
         # |roll| at exactly zero has no logarithm: those steps are left out of the log panel
         log_ax.semilogy(r.t, np.abs(roll), color=f"C{i}", lw=0.8, label=name)
+    log_ax.axhline(math.degrees(ROUND_OFF_RAD), color="0.3", lw=0.8, ls="--",
+                   label=f"round-off ({ROUND_OFF_RAD:g} rad)")
     log_ax.set_xlim(0, max(r.scenario.run_duration for r in results))
     log_ax.set_xlabel("t (s)")
     log_ax.set_ylabel("|roll| (deg)")

@@ -231,36 +231,18 @@ def _run_serial(compiled, progress):
     return out
 
 
-def _stack(group):
-    """The kernel inputs of several compiled lines with a leading run axis (``run_batch_k``)."""
-    first = group[0]
-    cm = type(first.cm)(*(np.stack([np.asarray(getattr(cs.cm, f)) for cs in group]) for f in first.cm._fields))
-    rest = [np.ascontiguousarray(np.stack([getattr(cs, f.name) for cs in group]))
-            for f in dataclasses.fields(first) if f.name != "cm"]
-    return cm, rest
-
-
 def _run_parallel(compiled, progress, chunk):
-    """All lines in compiled batches, parallel over the lines of a batch."""
+    """All lines in compiled batches (:func:`aerobalance.sweep.run_batch`), parallel over the
+    lines of a batch; only each line's last logged row is kept."""
     import numba
+    from .sweep import run_batch
     chunk = chunk or 8 * numba.get_num_threads()
-    first = compiled[0]
-    n_rows = first.ipar[K.I_NSTEPS] + 1
-    width = K.NCOL + 4 * first.cm.n_joints
-    # one log for all batches: the kernel writes every row it reports, and untouched pages of a
-    # large allocation are never mapped, so only the rows the lines reach cost memory
-    log = np.empty((min(chunk, len(compiled)), n_rows, width))
     out = []
     with _bar(len(compiled), progress) as bar:
         for lo in range(0, len(compiled), chunk):
             group = compiled[lo:lo + chunk]
-            cm, arrays = _stack(group)
-            status = np.zeros((len(group), 4))
-            K.run_batch_k(cm, *arrays, log[:len(group)], status)
-            for r in range(len(group)):
-                logged = int(status[r, 0])
-                row = log[r, logged - 1].copy() if logged else None
-                out.append((row, int(status[r, 1]), int(status[r, 2]), float(status[r, 3])))
+            out += [(data[-1].copy() if len(data) else None, cause, detail, cond)
+                    for data, cause, detail, cond in run_batch(group)]
             bar.update(len(group))
     return out
 

@@ -295,10 +295,13 @@ def test_crash_ends_the_run_with_its_data():
 
 
 def test_singular_ends_the_run_with_its_condition_number():
-    """DESIGN §9 D9: ``initial-3r`` on the 10 s figure-eight drifts into a singular arm (measured:
-    stop at 1.726 s, condition estimate 3.2e6 > the 1e6 limit). Rows up to the last solvable step are
-    kept; the step whose matrix was singular is not logged."""
-    s = ab.preset("initial-3r", duration=10.0)
+    """DESIGN §9 D9: ``initial-3r`` with the full zero-torque row from its square start (the preset
+    before issue 5) on the 10 s figure-eight drifts into a singular arm (measured: stop at 1.726 s,
+    condition estimate 3.2e6 > the limit). Rows up to the last solvable step are kept; the step
+    whose matrix was singular is not logged."""
+    from aerobalance.balancing import ZeroReactionTorque
+    from aerobalance.presets import GUESS_3R
+    s = ab.preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), start=ab.scenario.Start(guess=GUESS_3R))
     r = ab.simulate(s)
     assert r.termination == "singular"
     assert r.t[-1] < 5.0

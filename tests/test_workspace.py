@@ -324,7 +324,8 @@ def test_parallel_and_serial_scans_are_identical():
 
 
 @pytest.mark.parametrize("kw, field", [(dict(directions=0), "directions"), (dict(directions=-3), "directions"),
-                                       (dict(speed="medium"), "speed"), (dict(max_time=0.0), "max_time")])
+                                       (dict(speed="medium"), "speed"), (dict(max_time=0.0), "max_time"),
+                                       (dict(chunk=-1), "chunk")])
 def test_bad_scan_inputs_name_the_field(kw, field):
     with pytest.raises(ModelError, match=f"^{field}: must be"):
         scan(preset("initial-2r"), **kw)

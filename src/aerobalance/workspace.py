@@ -161,7 +161,7 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
         Number of equally spaced directions, θ_i = 360° i/N (the study uses 60).
     speed : {'slow', 'fast'} or Line
         The line profile (DESIGN §4); a :class:`Line` gives a custom profile (its direction is
-        replaced).
+        set per line, its time to ``max_time``).
     max_time : float
         Longest run of one line, s; a line that meets no stop by then is ``completed``.
     stops : Stops, optional
@@ -171,12 +171,20 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
     progress : bool, optional
         Show a progress bar; default: when the output is a terminal.
     chunk : int
-        Lines per compiled call (bounds memory and sets the progress steps); 0: automatic.
+        Lines per compiled call (bounds memory and sets the progress steps); 0: 8 per thread.
+
+    Returns
+    -------
+    Scan
+        The lines in direction order; a line that breaks down (``singular``, ``non-finite``)
+        is recorded with its cause and the scan goes on.
     """
     if isinstance(directions, bool) or not isinstance(directions, int) or directions < 1:
         raise field_error("directions", "an integer >= 1", directions)
     if not (isinstance(max_time, (int, float)) and max_time > 0):
         raise field_error("max_time", "> 0 s", max_time)
+    if isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 0:
+        raise field_error("chunk", "an integer >= 0", chunk)
     label, profile = _profile(speed, float(max_time))
     base = scenario.replace(stops=stops or workspace_stops(scenario), duration=None, trajectory=profile)
     q0 = solve_start(base)

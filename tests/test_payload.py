@@ -51,7 +51,7 @@ def test_picking_path_is_c2_rest_to_rest_and_lifts_by_the_spring_stretch():
     pos, vel, acc = tr.sample(grid)
     # finite differences of position and velocity give velocity and acceleration (scale 1e-2)
     assert np.abs(np.gradient(pos, grid, axis=0) - vel).max() < 1e-8
-    assert np.abs(np.gradient(vel, grid, axis=0) - acc).max()[()] < 2e-6
+    assert np.abs(np.gradient(vel, grid, axis=0) - acc).max() < 2e-6
     # C²: one-sided values at the joins agree (jerk ≤ 0.011 m/s³ moves acc by ≤ 1.1e-13 in 1e-11 s)
     for tj in (tr.grasp_time, tr.lift_time, tr.total_time):
         a, b = tr.sample([tj - 1e-11, tj + 1e-11])[2]

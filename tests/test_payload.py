@@ -33,8 +33,8 @@ def picks():
 def _completed(picks, name):
     r = picks[name]
     if r.termination != "completed":
-        pytest.skip(f"pick/{name} ends early ({r.termination} at {r.t[-1]:.2f} s): the 3R zero-torque arm "
-                    "drifts into a singular configuration (DESIGN §9 D9, issue 5; docs/payload.md)")
+        pytest.skip(f"pick/{name} ends early ({r.termination} at {r.t[-1]:.2f} s): its zero-torque arm side "
+                    "must store the payload's angular impulse and spins up (docs/payload.md, the 3R runs)")
     return r
 
 

@@ -323,6 +323,18 @@ def test_parallel_and_serial_scans_are_identical():
     assert scan(sc, directions=12, speed="fast", parallel=True, chunk=5) == serial
 
 
+def test_lines_beyond_the_horizon_run_again_to_the_same_result(monkeypatch):
+    """Lines still going at the first horizon run again to max_time; the result is the same as
+    one run to max_time (a line's steps do not depend on its length)."""
+    from aerobalance import workspace
+    sc = preset("dynamic-sliding-battery")
+    whole = scan(sc, directions=6, speed="fast")
+    monkeypatch.setattr(workspace, "HORIZON", 0.8)   # every line is still going at 0.8 s
+    assert min(x.time for x in whole.lines) > 0.8
+    assert scan(sc, directions=6, speed="fast") == whole
+    assert scan(sc, directions=6, speed="fast", parallel=False) == whole
+
+
 @pytest.mark.parametrize("kw, field", [(dict(directions=0), "directions"), (dict(directions=-3), "directions"),
                                        (dict(speed="medium"), "speed"), (dict(max_time=0.0), "max_time"),
                                        (dict(chunk=-1), "chunk")])

@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field, replace
+from functools import partial
 
 import numpy as np
 
@@ -33,6 +34,7 @@ from .trajectories.line import PROFILES, Line
 UAV_TRANSLATION = 0.02  # m, study §3.4
 EE_ERROR = 0.01         # m, ASSUMPTION (beyond the study; its ref. [26] uses one, value not found)
 MAX_TIME = 30.0         # s; the slowest study line stops within ≈ 7 s
+HORIZON = 10.0          # s; lines run this long first, only those still going run to max_time
 COL_T, COL_X, COL_EE_X, COL_EE_Y = (K.COLUMNS.index(c) for c in ("t", "x", "ee_x", "ee_y"))
 
 
@@ -189,8 +191,17 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
     base = scenario.replace(stops=stops or workspace_stops(scenario), duration=None, trajectory=profile)
     q0 = solve_start(base)
     angles = [360.0 * i / directions for i in range(directions)]
-    compiled = compile_lines(base, angles, q0)
-    results = _run_parallel(compiled, progress, chunk) if parallel else _run_serial(compiled, progress)
+    run = partial(_run_parallel, progress=progress, chunk=chunk) if parallel else partial(_run_serial, progress=progress)
+    # a line's steps do not depend on its length, so a line stopped within the horizon is the
+    # same line as in a run to max_time; the horizon keeps the sampled paths and logs short
+    first = base.replace(trajectory=replace(profile, time=min(HORIZON, profile.time)))
+    compiled = compile_lines(first, angles, q0)
+    results = run(compiled)
+    going = [i for i, r in enumerate(results) if r[1] == K.COMPLETED] if first.trajectory.time < profile.time else []
+    if going:
+        again = compile_lines(base, [angles[i] for i in going], q0)
+        for i, cs, r in zip(going, again, run(again)):
+            compiled[i], results[i] = cs, r
     names = scenario.model.joint_names
     lines = []
     for a, cs, (row, cause, detail, cond) in zip(angles, compiled, results):

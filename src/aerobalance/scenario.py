@@ -177,6 +177,10 @@ class Scenario:
         return int(round(self.run_duration / self.dt))
 
     def replace(self, **changes) -> "Scenario":
+        """A copy with fields changed. A new ``model`` without new ``bodies`` re-derives the body
+        sets from the new model (DESIGN §9 D10 defaults), so they never name the old model's bodies."""
+        if "model" in changes and "bodies" not in changes:
+            changes["bodies"] = BodySets()
         return replace(self, **changes)
 
     # --- TOML ---------------------------------------------------------------------------------

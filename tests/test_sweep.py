@@ -138,6 +138,9 @@ def test_bad_base_and_the_cli_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err.startswith("aerobalance sweep: error: parameters[0].path:") and "\n" not in err
     assert "nearest: kp" in err
+    good = _spec(tmp_path, f'base = "sliding-battery"\n[[parameters]]\npath = "{KP}"\nvalues = [1.0]\n', "good")
+    assert cli.main(["sweep", str(good), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    assert capsys.readouterr().err.strip() == "aerobalance sweep: error: workers: must be >= 1, got 0"
 
 
 # --- the batch kernel --------------------------------------------------------------------------------

@@ -621,8 +621,8 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
     from tqdm import tqdm
     if executor not in ("local", "ray"):
         raise field_error("executor", "'local' or 'ray'", executor)
-    workers = workers or default_workers()
-    if workers < 1:
+    workers = default_workers() if workers is None else workers
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise field_error("workers", ">= 1", workers)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -149,6 +149,36 @@ def test_payload_force_is_weight_minus_inertia_plus_contact(picks):
     assert np.abs(-r["payload_fy"][off] - m * (g + acc_des[off, 1])).max() < 1e-4
 
 
+@pytest.mark.parametrize("name, gravity", [("arm-on-slider", True), ("initial-3r", False)])
+def test_zero_torque_target_takes_the_payload_moment_only_with_its_gravity_term(picks, name, gravity):
+    """DESIGN §3.6 with the payload (§3.8): per step, K_arm,k+1 − K_arm,k = Δt [τ_k − (v_B × P_arm)_k]
+    with τ the arm side's gravity moment plus the payload's moment about r_B; with the gravity-free
+    row (initial-3r) neither: the payload's load, like the arm's weight, is left to the UAV. (Before
+    that choice, a kernel fix of issue 7, initial-3r's arm had to store the payload's angular impulse
+    and spun up to a singularity 1.9 s after the grasp.)"""
+    r = _completed(picks, name)
+    assert r.scenario.laws[0].gravity is gravity
+    model, dt, g = r.model, r.scenario.dt, r.model.gravity
+    zrt = r.scenario.bodies.zrt
+    m_set = sum(model.body(b).mass for b in zrt)
+    q, qd = r.q(), r.qd()
+    grasp = int(round(r.scenario.payload.grasp_time / dt))
+    residual, swapped = [], []
+    for k in range(grasp, len(r.t) - 1, 53):
+        p_arm = kin.momentum(model, q[k], qd[k], zrt)
+        v_x_p = r["vx"][k] * p_arm[1] - r["vy"][k] * p_arm[0]
+        weight = -g * m_set * (kin.system_cog(model, q[k], zrt)[0] - r["x"][k])
+        payload = (r["ee_x"][k] - r["x"][k]) * r["payload_fy"][k] - (r["ee_y"][k] - r["y"][k]) * r["payload_fx"][k]
+        change = r["K_arm"][k + 1] - r["K_arm"][k]
+        tau = weight + payload if gravity else 0.0
+        residual.append(change - dt * (tau - v_x_p))
+        swapped.append(change - dt * ((weight if gravity else payload) - v_x_p))
+    print(f"\n{name}: per-step residual {np.abs(residual).max():.2g}, with the payload term swapped "
+          f"{np.abs(swapped).max():.2g} kg·m²/s")
+    assert np.abs(residual).max() < 1e-12  # the exact row: round-off
+    assert np.abs(swapped).max() > 1e-4    # Δt × the payload's moment (up to ~1 N·m)
+
+
 # --- momentum bookkeeping (DESIGN §3.3) ---------------------------------------------------------------
 
 

@@ -373,8 +373,10 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                 tq = 0.0
                 if tasks_f[t, 0] != 0.0:
                     tq = -g * Hbs[1, 2]
-                if mask[ee_body] != 0:
-                    tq += (ee[0] - qb[0]) * fy - (ee[1] - qb[1]) * fx
+                    # the payload hangs on the arm side: without the gravity term its load, like
+                    # the arm's weight, is left to the UAV (else the arm must store its impulse)
+                    if mask[ee_body] != 0:
+                        tq += (ee[0] - qb[0]) * fy - (ee[1] - qb[1]) * fx
                 lawstate[t, 0] = Ka
                 lawstate[t, 1] = tq
                 lawstate[t, 2] = vb[0] * Pay - vb[1] * Pax

@@ -228,7 +228,7 @@ class ZeroReactionTorque(BalancingLaw):
     One row f q̇_m = b_f makes the arm side (``zrt`` bodies) exert no moment on the UAV: its
     angular momentum about r_B changes only by gravity and external forces on it. With
     ``gravity=False`` the row leaves the arm side's gravity moment to the UAV (a variant
-    studied for the redundant arms, DESIGN §9 D9).
+    studied for the redundant arms, DESIGN §9 D9), and a payload's moment too (study §5).
     """
 
     kind = "zero-reaction-torque"

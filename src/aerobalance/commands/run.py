@@ -36,5 +36,5 @@ def run(args) -> int:
 def list_presets(args) -> int:
     from ..presets import PRESETS
     for name, (section, description, _) in PRESETS.items():
-        print(f"{name:26s} §{section:4s} {description}")
+        print(f"{name:30s} §{section:4s} {description}")
     return 0

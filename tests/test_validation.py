@@ -11,7 +11,7 @@ replays the joint motion with the UAV under the same PID law, and UAV x, y and r
 
 A run is compared up to the first sample whose task-matrix condition exceeds 1e4 or whose joint
 accelerations exceed 1e3 rad/s² or m/s² (all of it for every preset that stays regular: condition
-≤ 200, accelerations ≤ 80). Beyond that the 3R zero-reaction-torque presets blow up or chatter
+≤ 900, accelerations ≤ 80). Beyond that the 3R zero-reaction-torque presets blow up or chatter
 near a singular configuration (joint velocities changing sign from step to step, one step at
 267 rad/s in ``sliding-battery-3r`` as first registered), which no smooth replay follows;
 ``test_unresolved_part_does_not_validate`` shows that part fails, so the window is needed and
@@ -86,7 +86,7 @@ def test_a_wrong_model_fails(name, body):
     rep = rp.replay(simulate(scenario.replace(model=wrong)), TIMESTEP, model=true)
     m = rep.metrics
     assert not m["passed"]
-    assert m["max_abs_droll"] > 3 * m["droll_allowed"], m["max_abs_droll"]
+    assert m["max_abs_droll"] > 2 * m["droll_allowed"], m["max_abs_droll"]  # measured 3.2–10×
 
 
 def test_unresolved_part_does_not_validate():

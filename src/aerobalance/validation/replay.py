@@ -73,8 +73,8 @@ one step to the next (``sliding-battery-3r`` as first registered: 267 rad/s for 
 t = 1.085 s, condition 1.3e5; a later ``initial-3r``: 47 rad/s with a sign change every few steps
 before 8.77 s, while the sampled condition stayed below 1e4). Our 1 ms samples do not resolve
 that motion and no smooth replay follows them, so :func:`validate` compares a run up to the first
-sample above either limit. Regular runs stay far below both (condition ≤ 200, joint
-accelerations ≤ 80 rad/s², the reaction wheel's being the largest), so for them nothing changes."""
+sample above either limit. Regular runs stay below both (condition ≤ 900, joint accelerations
+≤ 80 rad/s², the reaction wheel's being the largest), so for them nothing changes."""
 
 
 def allowed(peak: float, floor: float, dt: float) -> float:

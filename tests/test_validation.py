@@ -168,6 +168,11 @@ def test_cli_validate_and_export(tmp_path, capsys):
         assert (out / f).stat().st_size > 0
     assert "initial-2r" in capsys.readouterr().out
     assert cli.main(["validate", "--out", str(out)]) == 2  # neither a preset nor --all
+    toml = tmp_path / "short.toml"
+    preset("sliding-battery", duration=4.0).replace(duration=0.6).save(toml)
+    assert cli.main(["validate", str(toml), "--no-plots", "--out", str(tmp_path / "f")]) == 0
+    rows = json.loads((tmp_path / "f" / "validate.json").read_text())
+    assert rows[0]["compared_s"] == pytest.approx(0.6)  # a file keeps its own length
     xml = tmp_path / "m.xml"
     assert cli.main(["export-mjcf", "reaction-wheel", "--out", str(xml)]) == 0
     m = mujoco.MjModel.from_xml_path(str(xml))

@@ -15,6 +15,7 @@ from pathlib import Path
 from . import scenario_arg
 
 DT_STUDY = (1e-3, 5e-4, 2.5e-4)  # s: our steps in the Δt study
+DURATION = 10.0                   # s: the figure-eight of presets validated by default (issue 8)
 
 # (key, header, format) of a validation row; the shares are of our peak values
 COLUMNS = (
@@ -37,8 +38,8 @@ def add(sub):
     p = sub.add_parser("validate", help="replay a run in MuJoCo and compare UAV x, y and roll")
     p.add_argument("scenario", nargs="?", help="preset name or scenario .toml (not with --all)")
     p.add_argument("--all", action="store_true", help="every registered preset, as a table")
-    p.add_argument("--duration", type=float, default=10.0,
-                   help="figure-eight period / run length of presets, s (default 10)")
+    p.add_argument("--duration", type=float, default=None,
+                   help="figure-eight period / run length, s (default: 10 for presets, the file's own)")
     p.add_argument("--out", default=None, help="output folder (default out/validate[/<name>])")
     p.add_argument("--dt-study", action="store_true", help="repeat at our Δt = 1, 0.5, 0.25 ms")
     p.add_argument("--timestep", type=float, default=2.5e-4, help="largest MuJoCo RK4 step, s (default 2.5e-4)")
@@ -49,11 +50,12 @@ def add(sub):
 
 
 def _scenarios(args):
-    from ..presets import preset_names
+    from ..presets import PRESETS
     if args.all == bool(args.scenario):
-        raise ValueError("validate: give one PRESET|FILE.toml or --all")
-    names = preset_names() if args.all else [args.scenario]
-    return [scenario_arg(n, args.duration) for n in names]
+        raise ValueError("scenario: give one PRESET|FILE.toml, or --all")
+    names = list(PRESETS) if args.all else [args.scenario]
+    # presets run the issue's 10 s figure-eight unless told otherwise; a file keeps its own length
+    return [scenario_arg(n, args.duration or (DURATION if n in PRESETS else None)) for n in names]
 
 
 def _file_name(name: str) -> str:

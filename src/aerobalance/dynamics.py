@@ -11,14 +11,14 @@ M_i = I_i α_i + (c_i − r_B) × m_i (a_ci − g⃗) − (r_f − r_B) × F_ext
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .jit import jitted
 
 from .kinematics import _split, compiled, frames_k
 from .model.compiled import PRISMATIC, REVOLUTE, body_mask
 from .model.core import Model
 
 
-@njit(cache=True)
+@jitted
 def rnea_k(cm, theta, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
     """Inverse dynamics; writes joint torques ``tau`` (n) and per-body terms.
 
@@ -98,7 +98,7 @@ def rnea_k(cm, theta, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
             tau[k] = np.cos(theta[i]) * wrench[i, 0] + np.sin(theta[i]) * wrench[i, 1]
 
 
-@njit(cache=True)
+@jitted
 def set_reaction_k(wrench, mask, out):
     """Force (x, y) and moment about r_B that the bodies in ``mask`` exert on their supports."""
     out[0] = out[1] = out[2] = 0.0

@@ -10,11 +10,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from .balancing.base import (ROW_COG, ROW_DYNAMIC_SLIDER, ROW_EE, ROW_PENDULUM, ROW_STATIC_SLIDER,
                              ROW_WHEEL, ROW_ZRT)
 from .dynamics import rnea_k, set_reaction_k
+from .jit import jitted, jitted_parallel
 from .kinematics import body_point_k, cog_jacobians_k, frames_k, momentum_matrix_k, point_jacobian_k, solve3_k
 from .model.compiled import CompiledModel
 
@@ -39,7 +40,7 @@ N_PAR = 21
 N_IPAR = 9
 
 
-@njit(cache=True)
+@jitted
 def _add_row(A, b, r, g0, g1, g2, Gm, target, X, y):
     """Row r of A q̇ = b for a velocity Gb·v_b + Gm·q̇ = target, with v_b = y − X q̇ (DESIGN §3.2)."""
     for k in range(A.shape[1]):
@@ -47,7 +48,7 @@ def _add_row(A, b, r, g0, g1, g2, Gm, target, X, y):
     b[r] = target - (g0 * y[0] + g1 * y[1] + g2 * y[2])
 
 
-@njit(cache=True)
+@jitted
 def _invert(M, k, out, work):
     """Gauss–Jordan inverse of M[:k,:k] into out[:k,:k]; returns False when singular."""
     for i in range(k):
@@ -81,7 +82,7 @@ def _invert(M, k, out, work):
     return True
 
 
-@njit(cache=True)
+@jitted
 def _norm1(M, k):
     best = 0.0
     for j in range(k):
@@ -92,7 +93,7 @@ def _norm1(M, k):
     return best
 
 
-@njit(cache=True)
+@jitted
 def solve_stack_k(A, b, kind, damping, winv, q0, qd, B, Binv, work, tmp):
     """Solve A q̇ = b (DESIGN §3.4); returns the condition-number estimate (inf if singular).
 
@@ -135,7 +136,7 @@ def solve_stack_k(A, b, kind, damping, winv, q0, qd, B, Binv, work, tmp):
     return math.sqrt(_norm1(B, m) * _norm1(Binv, m))
 
 
-@njit(cache=True)
+@jitted
 def _set_cog(cm, mask, c, rb, out):
     """Mass of a body set and its CoG relative to r_B (world axes) into out."""
     msum = 0.0
@@ -153,7 +154,7 @@ def _set_cog(cm, mask, c, rb, out):
     return msum
 
 
-@njit(cache=True)
+@jitted
 def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, out):
     """Simulate ``ipar[I_NSTEPS]`` steps from the balanced start; log one row per step in ``out``.
 
@@ -484,7 +485,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     return logged, cause, detail, cond
 
 
-@njit(cache=True, parallel=True)
+@jitted_parallel
 def run_batch_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, out,
                 status):
     """Many runs of one array layout in parallel; run r uses the r-th slice of every stacked input.

@@ -15,7 +15,7 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from numba import njit
+from .jit import jitted
 
 from .model.compiled import PRISMATIC, REVOLUTE, CompiledModel, compile_model
 from .model.core import Model
@@ -25,7 +25,7 @@ from .model.core import Model
 # --------------------------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jitted
 def frames_k(cm, qb, qm, theta, p, c):
     """Body angles θ_i (rad), joint-frame origins p_i and CoGs c_i (world, m)."""
     theta[0] = qb[2]
@@ -51,7 +51,7 @@ def frames_k(cm, qb, qm, theta, p, c):
         c[i, 1] = p[i, 1] + st * cm.com[i, 0] + ct * cm.com[i, 1]
 
 
-@njit(cache=True)
+@jitted
 def body_point_k(theta, p, body, local, out):
     """World position of a point given in a body's frame."""
     ct, st = math.cos(theta[body]), math.sin(theta[body])
@@ -59,7 +59,7 @@ def body_point_k(theta, p, body, local, out):
     out[1] = p[body, 1] + st * local[0] + ct * local[1]
 
 
-@njit(cache=True)
+@jitted
 def point_jacobian_k(cm, theta, p, body, rx, ry, J):
     """J (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (DESIGN §3.1)."""
     J[:, :] = 0.0
@@ -75,7 +75,7 @@ def point_jacobian_k(cm, theta, p, body, rx, ry, J):
             J[1, k] = math.sin(theta[j])
 
 
-@njit(cache=True)
+@jitted
 def cog_jacobians_k(cm, theta, p, c, Jc, Jt):
     """CoG Jacobians Jc[i] (2 × n) and angle Jacobians Jt[i] (n) w.r.t. q_m of every body."""
     Jt[:, :] = 0.0
@@ -86,7 +86,7 @@ def cog_jacobians_k(cm, theta, p, c, Jc, Jt):
                 Jt[i, cm.qidx[j]] = 1.0
 
 
-@njit(cache=True)
+@jitted
 def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
     """Momentum matrix of the bodies in ``mask`` about r_B: L_S = Hb v_b + Hm q̇_m (DESIGN §3.1).
 
@@ -125,7 +125,7 @@ def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
     return msum
 
 
-@njit(cache=True)
+@jitted
 def solve3_k(A, b, x):
     """x = A⁻¹ b for a 3 × 3 A (Cramer; H_b is symmetric positive definite)."""
     a00, a01, a02 = A[0, 0], A[0, 1], A[0, 2]

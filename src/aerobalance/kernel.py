@@ -36,8 +36,8 @@ NCOL = len(COLUMNS)
 N_PAR = 21
 # indices into the integer parameter vector ``ipar``
 (I_NSTEPS, I_SOLVER, I_EE_BODY, I_REPORT_SET, I_NS_SET, I_JOINT_LIMITS, I_VEL_LIMITS, I_PAY_ON,
- I_GRASP_STEP) = range(9)
-N_IPAR = 9
+ I_GRASP_STEP, I_SYMPLECTIC) = range(10)
+N_IPAR = 10
 
 
 @jitted
@@ -234,6 +234,10 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         frames_k(cm, qb, qm, theta, p, c)
         cog_jacobians_k(cm, theta, p, c, Jc, Jt)
         momentum_matrix_k(cm, full, p[0], c, Jc, Jt, Hb, Hm)
+        symplectic = ipar[I_SYMPLECTIC] != 0
+        if symplectic and k > 0:
+            # the gravity moment of the last interval, taken at the new positions q_k
+            L[2] -= dt * g * Hb[1, 2]
         for j in range(n):
             col[0], col[1], col[2] = Hm[0, j], Hm[1, j], Hm[2, j]
             solve3_k(Hb, col, colx)
@@ -292,10 +296,15 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
             j = tasks_i[t, 1]
             if kind == ROW_ZRT:
                 momentum_matrix_k(cm, sets[tasks_i[t, 1]], p[0], c, Jc, Jt, Hbs, Hms)
-                if k == 0 and tasks_f[t, 0] != 0.0:
-                    marm = _set_cog(cm, sets[tasks_i[t, 1]], c, p[0], cog)
-                    lawstate[t, 1] = -marm * g * cog[0]
-                target = lawstate[t, 0] + dt * (lawstate[t, 1] - lawstate[t, 2])
+                grav = 0.0
+                if tasks_f[t, 0] != 0.0:
+                    if symplectic:
+                        grav = -g * Hbs[1, 2] if k > 0 else 0.0  # at q_k, paired like L
+                    elif k == 0:
+                        grav = -g * Hbs[1, 2]  # τ_−1 = the gravity moment at q₀ (D9)
+                    else:
+                        grav = lawstate[t, 4]  # at q_{k−1}
+                target = lawstate[t, 0] + dt * (grav + lawstate[t, 1] - lawstate[t, 2])
                 _add_row(A, b, r, Hbs[2, 0], Hbs[2, 1], Hbs[2, 2], Hms[2], target, X, yv)
                 r += 1
                 continue
@@ -373,7 +382,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                     Pay += Hms[1, jj] * qd[jj]
                 tq = 0.0
                 if tasks_f[t, 0] != 0.0:
-                    tq = -g * Hbs[1, 2]
+                    lawstate[t, 4] = -g * Hbs[1, 2]
                     # the payload hangs on the arm side: without the gravity term its load, like
                     # the arm's weight, is left to the UAV (else the arm must store its impulse)
                     if mask[ee_body] != 0:
@@ -464,7 +473,9 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         dym = ee[1] - qb[1]
         L[0] += dt * (-U1 * s + fx)
         L[1] += dt * (U1 * cph - Hb[0, 0] * g + fy)
-        L[2] += dt * (U2 - g * Hb[1, 2] + dxm * fy - dym * fx - vxp)
+        L[2] += dt * (U2 + dxm * fy - dym * fx - vxp)
+        if not symplectic:
+            L[2] -= dt * g * Hb[1, 2]
         # end-effector velocity at k, for the payload's acceleration at k+1
         point_jacobian_k(cm, theta, p, ee_body, ee[0], ee[1], Je)
         ve_prev2[0], ve_prev2[1] = ve_prev[0], ve_prev[1]

@@ -44,6 +44,10 @@ class Controller:
 
 
 SOLVERS = ("exact", "weighted-min-norm", "damped-least-squares")
+# 'euler': the study's explicit first-order scheme (forces at q_k, positions from q̇_k);
+# 'symplectic': the position-dependent gravity moments taken at q_{k+1}, so undamped modes
+# (the arm on the slider's 3.4 Hz one) neither grow nor decay (DESIGN §9 D14, docs/equations.md)
+SCHEMES = ("euler", "symplectic")
 
 
 @dataclass(frozen=True)
@@ -136,6 +140,7 @@ class Scenario:
     payload: Payload | None = None
     dt: float = 1e-3
     duration: float | None = None
+    scheme: str = "euler"
     tracking_gain: float = 0.0
     ee_point: str = "ee"
     description: str = ""
@@ -145,6 +150,8 @@ class Scenario:
             raise field_error("dt", "in (0, 0.1] s", self.dt)
         if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
             raise field_error("duration", "> 0 s", self.duration)
+        if self.scheme not in SCHEMES:
+            raise field_error("scheme", f"one of {', '.join(SCHEMES)}", self.scheme)
         if self.solver.method not in SOLVERS:
             raise field_error("solver.method", f"one of {', '.join(SOLVERS)}", self.solver.method)
         if self.solver.damping < 0:
@@ -185,7 +192,7 @@ class Scenario:
 
     # --- TOML ---------------------------------------------------------------------------------
     def to_dict(self) -> dict:
-        d = {"name": self.name, "description": self.description, "dt": self.dt,
+        d = {"name": self.name, "description": self.description, "dt": self.dt, "scheme": self.scheme,
              "tracking_gain": self.tracking_gain, "ee_point": self.ee_point}
         if self.duration is not None:
             d["duration"] = self.duration
@@ -214,7 +221,7 @@ class Scenario:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
 
-_SCENARIO_KEYS = {"name", "description", "dt", "duration", "tracking_gain", "ee_point", "model", "laws",
+_SCENARIO_KEYS = {"name", "description", "dt", "duration", "scheme", "tracking_gain", "ee_point", "model", "laws",
                   "trajectory", "controller", "solver", "start", "stops", "bodies", "payload"}
 
 
@@ -259,6 +266,7 @@ def scenario_from_dict(d: dict) -> Scenario:
         bodies=_dataclass_from(BodySets, d.get("bodies", {}), "bodies"),
         payload=_dataclass_from(Payload, d["payload"], "payload") if "payload" in d else None,
         dt=d.get("dt", 1e-3),
+        scheme=d.get("scheme", "euler"),
         duration=d.get("duration"),
         tracking_gain=d.get("tracking_gain", 0.0),
         ee_point=d.get("ee_point", "ee"),

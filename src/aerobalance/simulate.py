@@ -143,6 +143,7 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None) -> Compil
     ipar[K.I_NS_SET] = ns_set
     ipar[K.I_JOINT_LIMITS] = int(stops.joint_limits)
     ipar[K.I_VEL_LIMITS] = int(stops.velocity_limits)
+    ipar[K.I_SYMPLECTIC] = int(scenario.scheme == "symplectic")
     if scenario.payload is not None:
         pay = scenario.payload
         ipar[K.I_PAY_ON] = 1

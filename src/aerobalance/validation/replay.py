@@ -40,10 +40,10 @@ from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
-from numba import njit
 from scipy.interpolate import CubicSpline
 
 from .. import kernel as K
+from ..jit import jitted
 from ..kinematics import solve3_k
 from ..model.core import Model, field_error
 from ..simulate import compile_scenario, simulate
@@ -127,7 +127,7 @@ def replay_mjcf(model: Model, timestep: float, integrator: str) -> str:
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
-@njit(cache=True)
+@jitted
 def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, ctrl, Mbb, rhs, ab):
     """Generalized forces of one stage into ``ctrl`` (see the module docstring).
 

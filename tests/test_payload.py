@@ -8,6 +8,8 @@ states what ours does and docs/payload.md gives the cause.
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 
 import numpy as np
@@ -15,6 +17,7 @@ import pytest
 from scipy.signal import savgol_filter
 
 import aerobalance as ab
+from aerobalance.balancing import StaticSlider
 from aerobalance import cli, kinematics as kin
 from aerobalance.model import ModelError
 from aerobalance.payload import PICK_CONFIGS, pick_name, pick_table, run_picks
@@ -92,7 +95,10 @@ def test_every_pick_preset_is_its_base_with_the_picking_task():
         s, base = ab.preset(pick_name(config)), ab.preset(config)
         assert s.trajectory == Picking() and s.payload == Payload()
         assert s.payload.grasp_time == s.trajectory.grasp_time
-        assert s.model == base.model and s.laws == base.laws and s.solver == base.solver
+        assert s.model == base.model and s.solver == base.solver
+        # the same laws, static batteries switched to balance the held load as well
+        assert s.laws == tuple(dataclasses.replace(law, payload=True) if isinstance(law, StaticSlider) else law
+                               for law in base.laws)
         assert s.run_duration == 20.0
     with pytest.raises(ModelError, match="config"):
         run_picks(["no-such-config"])
@@ -234,10 +240,11 @@ def test_R26_altitude_alike_x_smaller_without_moment_and_speeds_within_limits(pi
     # study: "almost identical"; ours 101.0–101.2 mm (the altitude PID's lag behind the 4.9 N load)
     assert loss.max() - loss.min() < 0.02 * loss.mean()
     # study: two runs with less than half the others' x excursion; ours: the runs whose mechanism
-    # cancels the payload's moment too (arm-on-slider, dynamic battery, and the 3R on the slider)
+    # cancels the payload's moment too (arm-on-slider, both batteries — the static one balances the
+    # held load in the pick presets — and the 3R on the slider) against those that leave it to the PID
     worst_moment_free = max(rows[n]["max_abs_dx_mm"] for n in ("arm-on-slider", "dynamic-sliding-battery",
-                                                               "arm-on-slider-3r"))
-    assert worst_moment_free < 0.5 * min(rows["sliding-battery"]["max_abs_dx_mm"], rows["initial-2r"]["max_abs_dx_mm"])
+                                                               "sliding-battery", "arm-on-slider-3r"))
+    assert worst_moment_free < 0.5 * min(rows["initial-3r"]["max_abs_dx_mm"], rows["initial-2r"]["max_abs_dx_mm"])
     # study: every run respects the joint velocity limits (ours: every run that completes)
     assert all(rows[n]["within_velocity_limits"] == "yes" for n in done)
 
@@ -247,9 +254,10 @@ def test_R27_dynamic_battery_rolls_less_than_static_and_vibrates_after_the_grasp
     r_max = dynamic["roll"].max() / static["roll"].max()
     r_min = dynamic["roll"].min() / static["roll"].min()
     print(f"\nR27 dynamic/static: max roll ratio {r_max:.3g} (study ≈ 0.5), min roll ratio {r_min:.3g} (study ≈ 1)")
-    # direction reproduced; ours is ≈ 0.04 for both because the static law balances only the arm
-    # links' weight and leaves the payload's moment to the PID (DEVIATION, docs/payload.md)
-    assert r_max < 0.5
+    # the pick presets' static battery balances the load too (payload.py); balancing the arm links
+    # only gave ≈ 0.04 for both, the payload's whole moment reaching the UAV (docs/payload.md)
+    assert r_max < 0.85  # measured 0.74: lower, not quite halved
+    assert 0.7 < r_min < 1.6  # measured 1.36: about the same
     # vibrations: the battery is an undamped oscillator at √(g/|r_s|)/2π = 2.9 Hz (DESIGN §3.7)
     t, roll = dynamic.t, dynamic["roll"]
     wiggle = roll - savgol_filter(roll, 1001, 3)
@@ -270,7 +278,8 @@ def test_R28_3r_without_compensation_rolls_10x_more_than_the_dynamic_battery(pic
     roll = _max_roll(r)
     print(f"\nR28 initial-3r / dynamic battery {roll / _max_roll(picks['dynamic-sliding-battery']):.3g}, "
           f"/ static battery {roll / _max_roll(picks['sliding-battery']):.3g} (study ≥ 10 both)")
-    assert roll >= 10 * _max_roll(picks["dynamic-sliding-battery"])
+    assert roll >= 10 * _max_roll(picks["dynamic-sliding-battery"])  # measured 13×
+    assert roll >= 9 * _max_roll(picks["sliding-battery"])  # measured 9.9×, just under the study's 10
 
 
 def test_R29_arm_on_slider_rolls_below_1e_4_degree(picks):

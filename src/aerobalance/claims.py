@@ -83,11 +83,19 @@ def _r4(runs):
     rows = runs.extra.get("rs")
     if not rows:
         return ("—", NOT_APPLICABLE, "r_s study not run")
-    rows = sorted(rows, key=lambda r: -r["r_s"])
-    rolls = [r["max_abs_roll_deg"] for r in rows]
+    rows = sorted(rows, key=lambda r: -r["r_s_m"])
+    rolls = [r["max_roll_deg"] for r in rows]
     ok = all(a > b for a, b in zip(rolls, rolls[1:]))
-    return (", ".join(f"{r['r_s']:+.2f} m: {r['max_abs_roll_deg']:.3g}°" for r in rows),
+    return (", ".join(f"{r['r_s_m']:+.2f} m: {r['max_roll_deg']:.3g}°" for r in rows),
             *_status(ok, "roll does not fall monotonically with r_s"))
+
+
+def _r6(runs):
+    r = [runs.dx("sliding-battery", p) / runs.dx("pendulum", p) for p in (19.0, 10.0)]
+    return (f"max |Δx| sliding-battery / pendulum: {r[0]:.3g}× (19 s), {r[1]:.3g}× (10 s)",
+            *_status(all(1.5 < x < 3 for x in r), "lower, but 5–6× not 2×: the drift follows the mean roll, "
+                                                  "and the slider's mean roll is 11–14× the pendulum's "
+                                                  "(docs/claims-chapters-2-3.md)"))
 
 
 def _r7(runs):
@@ -159,7 +167,7 @@ CLAIMS: tuple[Claim, ...] = (
           _ratio_claim("pendulum", "sliding-battery", (1.8, 1.9),
                        reason="the ratio depends on the assumed arm and pendulum sizes; see docs/claims-chapters-2-3.md")),
     Claim("R6", "2.3", "pendulum vs sliding battery: UAV x displacement about 2× lower",
-          _ratio_claim("pendulum", "sliding-battery", (1.5, 1.5), what="max |Δx|", metric="dx")),
+          _r6),
     Claim("R7", "2.4", "dual arm (v_y = 0): roll and displacement worse than the earlier methods, especially the pendulum", _r7),
     Claim("R8", "2.4", "dual arm, y-momentum variant: y translation almost cancelled, roll higher", _r8),
     Claim("R9", "3.1", "reaction wheel vs pendulum: max roll ≥ 5× (19 s), ≥ 6.6× (10 s) lower; wheel speed infeasible", _r9),
@@ -167,4 +175,201 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("R11", "3.3", "dynamic sliding battery vs arm-on-slider: roll about two orders of magnitude higher", _r11),
     Claim("R12", "3.3", "dynamic sliding battery vs arm-on-slider: displacement slightly smaller", _r12),
     Claim("R13", "3.3", "dynamic vs arm-on-slider: revolute speeds similar, prismatic more than double", _r13),
+)
+
+
+# --- §3.4 workspace ----------------------------------------------------------------------------
+
+
+def _scans(runs):
+    scans = runs.extra.get("workspace")
+    if not scans:
+        raise KeyError("workspace")
+    return scans
+
+
+def _r14(runs):
+    scans = _scans(runs)
+    causes = set()
+    for scan in scans.values():
+        causes |= {line.cause for line in scan.lines}
+    limits = {"joint-limit", "velocity-limit"}
+    return (f"stop causes: {', '.join(sorted(causes))}",
+            *_status(causes <= limits | {"uav-translation"} and causes & limits,
+                     "runs stop for causes other than the study's limits (the EE-error and singular "
+                     "stops are ours, beyond the study)"))
+
+
+def _r15(runs):
+    scans = _scans(runs)
+    parts, ok = [], True
+    for speed in ("slow", "fast"):
+        a, d = scans.get(("arm-on-slider", speed)), scans.get(("dynamic-sliding-battery", speed))
+        if a is None or d is None:
+            continue
+        up = d.sector_area(0, 180) / a.sector_area(0, 180)
+        low = d.sector_area(180, 360) / a.sector_area(180, 360)
+        parts.append(f"{speed}: area {d.area / a.area:.2f}×, upper {up:.2f}×, lower {low:.2f}×")
+        ok &= d.area > a.area and up > low and abs(low - 1) < 0.15
+    return ("dynamic-sliding-battery / arm-on-slider " + "; ".join(parts),
+            *_status(ok and bool(parts), "the decoupled battery's workspace is not larger upward"))
+
+
+# --- chapter 4: redundant arms -----------------------------------------------------------------
+
+
+def _speed(s, joint):
+    return s["max_joint_speed"][joint]
+
+
+def _r16(runs):
+    r19 = runs.roll("initial-3r", 19.0) / runs.roll("initial-2r", 19.0)
+    r10 = runs.roll("initial-3r", 10.0) / runs.roll("initial-2r", 10.0)
+    return (f"roll initial-3r / initial-2r: {r19:.2f}× (19 s), {r10:.2f}× (10 s)",
+            *_status(r19 > 1 and r10 < 1, "our 3R roll is lower at 19 s too; the 3R preset's row and start "
+                                          "are assumptions of the redundant-arm study (docs/redundant.md)"))
+
+
+def _r17(runs):
+    r = [runs.dx("initial-3r", p) / runs.dx("initial-2r", p) for p in (19.0, 10.0)]
+    return (f"max |Δx| initial-3r / initial-2r: {r[0]:.2f}× (19 s), {r[1]:.2f}× (10 s)",
+            *_status(max(r) < 1, "the 3R arm does not translate less"))
+
+
+def _r18(runs):
+    s = runs.summary("initial-3r", 10.0)
+    v = _speed(s, "q2")
+    return (f"peak q̇2 {v:.2f} rad/s (10 s, {s['termination']} at {s['simulated_time']:.2f} s)",
+            *_status(2.0 < v < 4.0, "the peak joint-2 speed is not near 3 rad/s"))
+
+
+def _r19(runs):
+    a, b = runs.summary("initial-3r", 19.0), runs.summary("initial-3r-dls", 19.0)
+    speed = max(b["max_joint_speed"].values()) / max(a["max_joint_speed"].values())
+    roll = b["max_abs_roll_deg"] / a["max_abs_roll_deg"]
+    return (f"19 s, DLS / exact: joint speed {speed:.2f}×, roll {roll:.2f}×",
+            *_status(speed < 1 and roll > 1, "DLS does not trade speed for roll"))
+
+
+def _r20(runs):
+    r = [runs.roll("sliding-battery-3r", p) / runs.roll("sliding-battery", p) for p in (19.0, 10.0)]
+    return (f"roll sliding-battery-3r / sliding-battery: {r[0]:.2g}× (19 s), {r[1]:.2g}× (10 s)",
+            *_status(max(r) < 0.3, "the 3R battery's roll is not an order lower"))
+
+
+def _r21(runs):
+    s = runs.summary("sliding-battery-3r", 10.0)
+    dx = runs.dx("sliding-battery-3r", 19.0) / runs.dx("sliding-battery", 19.0)
+    return (f"max |Δx| 3R/2R {dx:.3g}× (19 s); peak q̇2 {_speed(s, 'q2'):.2f} rad/s (10 s)",
+            *_status(0.3 < dx < 3, "ours translates far less: with zero roll the thrust never tilts"))
+
+
+def _r22(runs):
+    dx = [runs.dx("arm-on-slider-3r", p) / runs.dx("arm-on-slider", p) for p in (19.0, 10.0)]
+    return (f"max |Δx| arm-on-slider-3r / arm-on-slider: {dx[0]:.2f}×, {dx[1]:.2f}×; both rolls at round-off",
+            *_status(all(0.5 < r < 2 for r in dx), "translations not similar"))
+
+
+def _r23(runs):
+    a, b = runs.summary("arm-on-slider", 10.0), runs.summary("arm-on-slider-3r", 10.0)
+    slider = _speed(b, "qc") / _speed(a, "qc")
+    arm = [_speed(b, j) / _speed(a, j) for j in ("q1", "q2")]
+    return (f"10 s, 3R / 2R: q̇c {slider:.2f}×, arm joints {arm[0]:.2f}×, {arm[1]:.2f}×",
+            *_status(slider > 1 and max(arm) < 1, "the minimum-norm 3R solution moves the slider less, not more"))
+
+
+def _r24(runs):
+    a, b = runs.summary("arm-on-slider", 19.0), runs.summary("arm-on-slider-3r", 19.0)
+    span = lambda s, j: s["joint_range"][j][1] - s["joint_range"][j][0]  # noqa: E731
+    r = span(b, "qc") / span(a, "qc")
+    return (f"19 s: slider excursion 3R / 2R {r:.2f}×",
+            *_status(r < 0.65, "the slider excursion is not almost halved"))
+
+
+# --- chapter 5: payload picking ------------------------------------------------------------------
+
+
+def _pick(runs, config):
+    picks = runs.extra.get("pick")
+    if not picks or config not in picks:
+        raise KeyError("pick")
+    return picks[config]
+
+
+def _r25(runs):
+    s = _pick(runs, "initial-2r")
+    return (f"pick/initial-2r: {s['termination']}, max |roll| {s['max_abs_roll_deg']:.3g}°",
+            *_status(s["termination"] != "completed", "ours is stable: both PID loops are stable and the "
+                                                      "payload moment is bounded (docs/payload.md)"))
+
+
+def _r26(runs):
+    picks = runs.extra.get("pick") or {}
+    done = {k: v for k, v in picks.items() if v["termination"] == "completed"}
+    if not done:
+        raise KeyError("pick")
+    dy = [v["max_abs_dy"] for v in done.values()]
+    fast = [k for k, v in done.items() if v["joints_over_speed_limit"]]
+    return (f"altitude loss {min(dy) * 1e3:.1f}–{max(dy) * 1e3:.1f} mm over {len(done)} completed runs; "
+            f"over speed limits: {fast or 'none'}",
+            *_status(max(dy) / min(dy) < 1.1 and not fast, "altitudes differ or a joint exceeds its limit"))
+
+
+def _r27(runs):
+    d, s = _pick(runs, "dynamic-sliding-battery"), _pick(runs, "sliding-battery")
+    r_max = d["max_roll"] / s["max_roll"]
+    r_min = d["min_roll"] / s["min_roll"]
+    return (f"dynamic / static battery: max roll {r_max:.2f}×, min roll {r_min:.2f}×",
+            *_status(0.3 < r_max < 0.7 and 0.7 < r_min < 1.4,
+                     "the max falls by a quarter, not a half; the min grows by a third"))
+
+
+def _r28(runs):
+    t = _pick(runs, "initial-3r")["max_abs_roll_deg"]
+    r = [t / _pick(runs, c)["max_abs_roll_deg"] for c in ("dynamic-sliding-battery", "sliding-battery")]
+    return (f"initial-3r / dynamic battery {r[0]:.3g}×, / static battery {r[1]:.3g}×",
+            *_status(min(r) >= 10, "9.9× the static battery, just under the study's 10×"))
+
+
+def _r29(runs):
+    s = _pick(runs, "arm-on-slider")
+    return (f"pick/arm-on-slider max |roll| {s['max_abs_roll_deg']:.2g}°",
+            *_status(s["max_abs_roll_deg"] < 1e-4 and s["termination"] == "completed", "roll above 1e-4°"))
+
+
+def _r30(runs):
+    s = _pick(runs, "sliding-battery-3r")
+    if s["termination"] != "completed":
+        return (f"pick/sliding-battery-3r: {s['termination']} at {s['simulated_time']:.2f} s", NOT_APPLICABLE,
+                "our 3R static battery goes singular after the grasp (its law is payload-blind)")
+    r = s["max_abs_roll_deg"] / max(_pick(runs, "arm-on-slider")["max_abs_roll_deg"], 1e-300)
+    return (f"3R battery / arm-on-slider {r:.3g}×", *_status(2 < r < 20, "ratio not about 5×"))
+
+
+def _r31(runs):
+    best = _pick(runs, "arm-on-slider-3r")["max_abs_roll_deg"]
+    other = _pick(runs, "arm-on-slider")["max_abs_roll_deg"]
+    return (f"arm-on-slider-3r {best:.2g}° vs arm-on-slider {other:.2g}°",
+            *_status(best * 5 <= other, "both are at round-off in our discrete scheme (exact zero torque)"))
+
+
+CLAIMS = CLAIMS + (
+    Claim("R14", "3.4", "workspace: only joint position and velocity limits stop a run; the workspace is asymmetric", _r14),
+    Claim("R15", "3.4", "decoupled dynamic battery: larger workspace than arm-on-slider, especially upward", _r15),
+    Claim("R16", "4.1", "3R vs 2R, no compensation: roll higher at 19 s, slightly lower at 10 s", _r16),
+    Claim("R17", "4.1", "3R vs 2R: translation better at both durations", _r17),
+    Claim("R18", "4.1", "3R, 10 s: joint-2 speed reaches 3 rad/s", _r18),
+    Claim("R19", "4.1", "damped least squares lowers joint speeds but raises roll", _r19),
+    Claim("R20", "4.2", "3R + static battery vs 2R + static battery: roll about an order lower", _r20),
+    Claim("R21", "4.2", "same: translation similar; q̇2 almost 3 rad/s", _r21),
+    Claim("R22", "4.3", "3R on slider vs 2R on slider: translation and roll very similar", _r22),
+    Claim("R23", "4.3", "same: slider slightly faster, arm joints slightly slower", _r23),
+    Claim("R24", "4.3", "same: slider excursion almost halved", _r24),
+    Claim("R25", "5.3", "load pick: 2R without compensation unstable", _r25),
+    Claim("R26", "5.3", "load pick: altitude almost identical; all within joint speed limits", _r26),
+    Claim("R27", "5.3", "load pick: dynamic vs static battery max roll about halved", _r27),
+    Claim("R28", "5.3", "load pick: 3R without compensation ≥ 10× the two batteries", _r28),
+    Claim("R29", "5.3", "load pick: 2R on slider roll < 1e-4°", _r29),
+    Claim("R30", "5.3", "load pick: 3R + static battery about 5× the 2R on slider", _r30),
+    Claim("R31", "5.3", "load pick: 3R on slider best, ≥ 5× lower than the second best", _r31),
 )

@@ -311,7 +311,11 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
             w = 0.0
             if kind == ROW_STATIC_SLIDER:
                 marm = _set_cog(cm, sets[tasks_i[t, 2]], c, p[0], cog)
-                xs = -marm / tasks_f[t, 0] * cog[0]
+                moment = marm * cog[0]
+                if tasks_f[t, 3] != 0.0:
+                    # a held payload counts as the mass its vertical load stands for, at the EE
+                    moment += -fy / g * (ee[0] - qb[0])
+                xs = -moment / tasks_f[t, 0]
                 qstar = xs / math.cos(qb[2]) + tasks_f[t, 1] * math.tan(qb[2]) - tasks_f[t, 2]
                 w = (qstar - qm[j]) / dt
             elif kind == ROW_PENDULUM:

@@ -12,7 +12,8 @@ F enters the momentum update and the zero-reaction-torque target as an external 
 This module registers one picking preset per configuration the study compares in §5.3 (and
 ``initial-2r``, which the study reports unstable): the base preset with the
 :class:`~aerobalance.trajectories.picking.Picking` trajectory, the default payload and an
-end-effector error stop. :mod:`aerobalance.presets` imports it at its end.
+end-effector error stop; static batteries also balance the held load. :mod:`aerobalance.presets`
+imports it at its end.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from dataclasses import replace
 import numpy as np
 
 from . import presets
+from .balancing import StaticSlider
 from .model.core import field_error
 from .scenario import Payload, Stops
 from .trajectories.picking import Picking
@@ -48,7 +50,12 @@ def _builder(base: str):
     def pick():
         fields = build()
         stops = replace(fields.get("stops", Stops()), ee_error=EE_ERROR_STOP)
-        return dict(fields, trajectory=Picking(), payload=Payload(), stops=stops)
+        # the static battery balances the held load too (study §5.3: it must "compensate the
+        # increasing mass of the end-effector + load"); without it the payload's whole moment
+        # reaches the UAV and R27 comes out 23× instead of about 2×
+        laws = tuple(replace(law, payload=True) if isinstance(law, StaticSlider) else law
+                     for law in fields.get("laws", ()))
+        return dict(fields, laws=laws, trajectory=Picking(), payload=Payload(), stops=stops)
     return pick
 
 

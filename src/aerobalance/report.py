@@ -61,27 +61,98 @@ def metrics_table(runs: StudyRuns, names, periods) -> Table:
                   "max joint speed", "termination"], rows)
 
 
+def _rel(path, out: Path) -> str:
+    return str(Path(path).relative_to(out))
+
+
 def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]:
-    """Every preset of chapters 2–4 with each figure-eight: runs saved with their figure sets."""
+    """Every preset of chapters 2–4 with each figure-eight: runs saved with their figure sets,
+    and a roll overlay per chapter and period."""
+    from .plotting.compare import roll_overlay
     from .presets import preset
     from .simulate import simulate
     sections = []
     for title, names in CHAPTERS:
-        figures = []
-        for name in names:
-            for p in periods:
+        figures, overlays = [], []
+        for p in periods:
+            results = []
+            for name in names:
                 progress(f"{name} {p:g} s")
                 result = simulate(preset(name, duration=p))
                 runs.summaries[(name, p)] = result.summary
                 run_dir = out / "runs" / f"{name}-{p:g}s"
                 result.save(run_dir)
-                paths = result.plot(run_dir)
-                for path in paths:
-                    if Path(path).name in ("uam.png", "roll.png") and p == periods[0]:
-                        figures.append((str(Path(path).relative_to(out)), f"{name}, {p:g} s: {Path(path).stem}"))
+                results.append(result)
+                for path in result.plot(run_dir):
+                    if Path(path).name == "uam.png" and p == periods[0]:
+                        figures.append((_rel(path, out), f"{name}, {p:g} s: the UAM at the end of the run"))
+            path = out / "figures" / f"roll_{title.split()[1]}_{p:g}s.png"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            roll_overlay(results, path)
+            overlays.append((_rel(path, out), f"roll of every chapter {title.split()[1]} preset, {p:g} s figure-eight"))
         sections.append(Section(title, "Each run's folder under runs/ holds its time series, summary, scenario and "
-                                       "the full figure set.", [metrics_table(runs, names, periods)], figures))
+                                       "the full figure set.", [metrics_table(runs, names, periods)],
+                                overlays + figures))
     return sections
+
+
+def rs_section(runs: StudyRuns, out: Path, progress) -> Section:
+    """The study's r_s study (§2.2, R4) on the 19 s figure-eight."""
+    from .plotting.studies import rs_figure
+    from .studies import rs_study
+    progress("r_s study")
+    rows = rs_study(duration=19.0)
+    runs.extra["rs"] = rows
+    path = out / "figures" / "rs_study.png"
+    rs_figure(rows, path)
+    table = Table(["r_s (m)", "max |roll| (°)", "max |Δx| (mm)", "slider range (mm)"],
+                  [[f"{r['r_s_m']:+.2f}", r["max_roll_deg"], r["max_dx_mm"],
+                    f"{r['slider_min_mm']:.1f} … {r['slider_max_mm']:.1f}"] for r in rows])
+    return Section("Chapter 2 — the r_s study (§2.2)", "The static sliding battery with its rail at body height r_s.",
+                   [table], [(_rel(path, out), "peak roll and drift against r_s")])
+
+
+def workspace_section(runs: StudyRuns, out: Path, directions: int, progress) -> Section:
+    """The workspace study (§3.4): the study pair, slow and fast lines."""
+    from .plotting.workspace import workspace_figure
+    from .presets import preset
+    from .workspace import scan
+    scans = {}
+    for name in ("arm-on-slider", "dynamic-sliding-battery"):
+        for speed in ("slow", "fast"):
+            progress(f"workspace {name} {speed}")
+            scans[(name, speed)] = scan(preset(name), directions=directions, speed=speed, progress=False)
+    runs.extra["workspace"] = scans
+    path = out / "figures" / "workspace.png"
+    workspace_figure(list(scans.values()), path)
+    rows = [[n, sp, sc.area, sc.sector_area(0, 180), sc.sector_area(180, 360),
+             ", ".join(f"{k} ×{v}" for k, v in sc.counts().items())] for (n, sp), sc in scans.items()]
+    return Section("Chapter 3 — workspace (§3.4)",
+                   f"{directions} straight lines from the start point; each stops at the first limit.",
+                   [Table(["preset", "speed", "area (m²)", "upper (m²)", "lower (m²)", "stop causes"], rows)],
+                   [(_rel(path, out), "stop points by cause, enclosed outline, the UAM at its start")])
+
+
+def pick_section(runs: StudyRuns, out: Path, progress) -> Section:
+    """Payload picking (§5): the study's six configurations and initial-2r."""
+    from .payload import PICK_CONFIGS, pick_table
+    from .plotting.payload import save_pick_figures
+    from .presets import preset
+    from .simulate import simulate
+    results = []
+    for config in PICK_CONFIGS:
+        progress(f"pick {config}")
+        results.append(simulate(preset(f"pick/{config}")))
+    runs.extra["pick"] = {c: r.summary for c, r in zip(PICK_CONFIGS, results)}
+    paths = save_pick_figures(results, out / "figures")
+    rows = pick_table(results)
+    keys = ["config", "termination", "lift_off_s", "max_roll_deg", "min_roll_deg", "altitude_loss_mm",
+            "max_abs_dx_mm", "within_velocity_limits"]
+    table = Table(["configuration", "termination", "lift-off (s)", "max roll (°)", "min roll (°)",
+                   "altitude loss (mm)", "max |Δx| (mm)", "within speed limits"],
+                  [[row[k] for k in keys] for row in rows])
+    return Section("Chapter 5 — payload picking (§5)", "0.5 kg payload on a 1000 N/m contact spring, grasped at 8.5 s.",
+                   [table], [(_rel(p, out), Path(p).stem) for p in paths])
 
 
 def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
@@ -211,7 +282,9 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
         shutil.rmtree(out / "runs")
     out.mkdir(parents=True, exist_ok=True)
     periods = (10.0,) if quick else PERIODS
-    total = sum(len(names) for _, names in CHAPTERS) * len(periods)
+    directions = 12 if quick else 60
+    from .payload import PICK_CONFIGS
+    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 1 + 4 + len(PICK_CONFIGS)
     bar = tqdm(total=total, disable=not show_progress, unit="run", desc="reproduce")
 
     def progress(label):
@@ -220,10 +293,13 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
 
     t0 = time.perf_counter()
     runs = StudyRuns()
-    sections = run_chapters(runs, out, periods, progress)
+    chapters = run_chapters(runs, out, periods, progress)
+    studies = [rs_section(runs, out, progress), workspace_section(runs, out, directions, progress),
+               pick_section(runs, out, progress)]
     bar.close()
     claims, counts = claims_section(runs)
-    sections = [claims] + sections + [assumptions_section()]
+    sections = [claims, chapters[0], studies[0], chapters[1], studies[1], chapters[2], studies[2],
+                assumptions_section()]
     title = f"aerobalance {__version__}: reproduction of Giunchi (2023), Dynamic balancing methods for aerial manipulators"
     render_html(title, sections, out / "index.html")
     render_markdown(title, sections, out / "summary.md")

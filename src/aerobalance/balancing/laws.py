@@ -50,10 +50,14 @@ class StaticSlider(BalancingLaw):
     ----------
     joint : str
         The prismatic slider coordinate (along UAV body x, at body height r_s).
+    payload : bool
+        Also balance a held payload, as the mass its vertical load −F_y/g stands for at the
+        end-effector (study §5.3: the static battery "balances the load"); off: the arm only.
     """
 
     kind = "static-slider"
     joint: str = "qc"
+    payload: bool = False
 
     def validate(self, model, sets):
         body = self.joint_of(model, self.joint, ("prismatic",), "laws.static-slider")
@@ -65,7 +69,7 @@ class StaticSlider(BalancingLaw):
         body = model.joint_body(self.joint)
         x0, r_s = _slider_geometry(body, "laws")
         return ([ROW_STATIC_SLIDER, model.joint_index(self.joint), sets.index("cog")],
-                [body.mass, r_s, x0])
+                [body.mass, r_s, x0, 1.0 if self.payload else 0.0])
 
     def start_residuals(self, model, q, sets):
         return [q[3 + model.joint_index(self.joint)] - slider_target(model, q, self.joint, sets.names("cog"))]

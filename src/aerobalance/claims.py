@@ -341,7 +341,8 @@ def _r30(runs):
     s = _pick(runs, "sliding-battery-3r")
     if s["termination"] != "completed":
         return (f"pick/sliding-battery-3r: {s['termination']} at {s['simulated_time']:.2f} s", NOT_APPLICABLE,
-                "our 3R static battery goes singular after the grasp (its law is payload-blind)")
+                "our 3R static battery goes singular after the grasp: its zero-torque arm side must store "
+                "part of the payload's angular impulse (docs/payload.md)")
     r = s["max_abs_roll_deg"] / max(_pick(runs, "arm-on-slider")["max_abs_roll_deg"], 1e-300)
     return (f"3R battery / arm-on-slider {r:.3g}×", *_status(2 < r < 20, "ratio not about 5×"))
 

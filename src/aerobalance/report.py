@@ -155,6 +155,33 @@ def pick_section(runs: StudyRuns, out: Path, progress) -> Section:
                    [table], [(_rel(p, out), Path(p).stem) for p in paths])
 
 
+def validation_section(out: Path, names, progress) -> Section:
+    """The independent check (the study's Adams View one): every preset replayed in MuJoCo, 10 s."""
+    from .plotting import save
+    from .plotting.validation import overlay_figure
+    from .presets import preset
+    from .validation.replay import table_row, validate
+    rows, figures = [], []
+    for name in names:
+        progress(f"validate {name}")
+        result, rep = validate(preset(name, duration=10.0), timestep=5e-4)
+        r = table_row(name, rep)
+        rows.append([name, r["run"], r["max_abs_droll"], r["droll_pct"], r["max_abs_dx"], r["max_abs_dy"],
+                     r["joint_tracking_error"],
+                     "pass" if r["passed"] else "FAIL"])
+        if name in ("initial-2r", "reaction-wheel", "arm-on-slider"):
+            path = out / "figures" / f"validation_{name}.png"
+            save(overlay_figure(rep, result.q0, name), path)
+            figures.append((_rel(path, out), f"{name}: ours against MuJoCo"))
+    text = ("MuJoCo (RK4, 0.5 ms) moves the whole system with the arm joints following our run (computed "
+            "torque) and the UAV under the same PID from MuJoCo's own state. Pass: difference ≤ max(2 % of "
+            "our peak, 1e-4 rad or m × Δt/1 ms). Tiny rolls (wheel, zero torque) are at the level of our "
+            "first-order scheme's error, which halves with Δt (docs/validation.md).")
+    return Section("Validation in MuJoCo", text,
+                   [Table(["preset", "run", "max |Δroll| (rad)", "Δroll (% of peak)", "max |Δx| (m)",
+                           "max |Δy| (m)", "joint tracking", "result"], rows)], figures)
+
+
 def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
     rows, counts = [], {REPRODUCED: 0, NOT_REPRODUCED: 0, NOT_APPLICABLE: 0}
     for claim in CLAIMS:
@@ -284,7 +311,9 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     periods = (10.0,) if quick else PERIODS
     directions = 12 if quick else 60
     from .payload import PICK_CONFIGS
-    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 1 + 4 + len(PICK_CONFIGS)
+    from .presets import preset_names
+    validated = ["initial-2r", "sliding-battery", "reaction-wheel", "arm-on-slider"] if quick else preset_names()
+    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 1 + 4 + len(PICK_CONFIGS) + len(validated)
     bar = tqdm(total=total, disable=not show_progress, unit="run", desc="reproduce")
 
     def progress(label):
@@ -295,10 +324,18 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     runs = StudyRuns()
     chapters = run_chapters(runs, out, periods, progress)
     studies = [rs_section(runs, out, progress), workspace_section(runs, out, directions, progress),
-               pick_section(runs, out, progress)]
+               pick_section(runs, out, progress), validation_section(out, validated, progress)]
     bar.close()
+    intro = Section("About this report", (
+        "Every experiment of the study, rerun on the built-in defaults with aerobalance's compiled "
+        "simulator and checked against MuJoCo. The study's text gives only ratios and orderings (its "
+        "figures, with the absolute values, are not available), and no arm dimensions, masses, start "
+        "angles or trajectory sizes: what we assumed is listed at the end, and every claim below says "
+        "whether our runs reproduce it and, where not, why. "
+        + ("This is the --quick set (10 s figure-eights, 12 workspace directions, 4 validations)."
+           if quick else "")))
     claims, counts = claims_section(runs)
-    sections = [claims, chapters[0], studies[0], chapters[1], studies[1], chapters[2], studies[2],
+    sections = [intro, claims, chapters[0], studies[0], chapters[1], studies[1], chapters[2], studies[2], studies[3],
                 assumptions_section()]
     title = f"aerobalance {__version__}: reproduction of Giunchi (2023), Dynamic balancing methods for aerial manipulators"
     render_html(title, sections, out / "index.html")

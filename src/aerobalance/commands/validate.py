@@ -9,7 +9,6 @@ replay passes its tolerance, 1 otherwise.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 from . import scenario_arg
@@ -62,17 +61,6 @@ def _file_name(name: str) -> str:
     return name.replace("/", "_")
 
 
-def row(name: str, rep) -> dict:
-    """One table row from a replay's metrics (shares in %)."""
-    m = rep.metrics
-    out = dict(m, preset=name, compared_s=m["simulated_time"])
-    out["run"] = m["termination"] if m["termination"] == "completed" else f"{m['termination']} at {m['run_end']:.2f} s"
-    for key in ("droll", "dx", "dy"):
-        share = m[f"{key}_share"]
-        out[f"{key}_pct"] = 100 * share if math.isfinite(share) else math.inf
-    return out
-
-
 def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None:
     from ..compare import markdown, write_table
     write_table(rows, out, stem, columns, preamble)
@@ -82,7 +70,7 @@ def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None
 
 
 def run(args) -> int:
-    from ..validation.replay import validate
+    from ..validation.replay import table_row, validate
     scenarios = _scenarios(args)
     out = Path(args.out or (Path("out") / "validate" / ("" if args.all else _file_name(scenarios[0].name))))
     out.mkdir(parents=True, exist_ok=True)
@@ -99,14 +87,14 @@ def run(args) -> int:
     ok = True
     for scenario in scenarios:
         result, rep = validate(scenario, args.timestep, full=args.full)
-        rows.append(row(scenario.name, rep))
+        rows.append(table_row(scenario.name, rep))
         ok = ok and rep.metrics["passed"]
         if plots:
             save(overlay_figure(rep, result.q0, scenario.name), out / f"validation_{_file_name(scenario.name)}.png")
         if args.dt_study:
             for dt in DT_STUDY:
                 _, rep_dt = validate(scenario.replace(dt=dt), args.timestep, full=args.full)
-                study.append(dict(row(scenario.name, rep_dt), dt_ms=1e3 * dt))
+                study.append(dict(table_row(scenario.name, rep_dt), dt_ms=1e3 * dt))
     _print_and_write(rows, out, "validate", COLUMNS, note)
     if args.dt_study:
         print()

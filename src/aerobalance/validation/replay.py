@@ -342,3 +342,14 @@ def compare(rep: Replay, q0, dt: float) -> dict:
         ok = ok and diff <= m[f"d{tag}_allowed"]
     m["passed"] = ok
     return m
+
+
+def table_row(name: str, rep) -> dict:
+    """One table row from a replay's metrics (shares in %)."""
+    m = rep.metrics
+    out = dict(m, preset=name, compared_s=m["simulated_time"])
+    out["run"] = m["termination"] if m["termination"] == "completed" else f"{m['termination']} at {m['run_end']:.2f} s"
+    for key in ("droll", "dx", "dy"):
+        share = m[f"{key}_share"]
+        out[f"{key}_pct"] = 100 * share if math.isfinite(share) else math.inf
+    return out

@@ -13,18 +13,18 @@ from __future__ import annotations
 import numpy as np
 from .jit import jitted
 
-from .kinematics import _split, compiled, frames_k
+from .kinematics import _frames, _split, compiled
 from .model.compiled import PRISMATIC, REVOLUTE, body_mask
 from .model.core import Model
 
 
 @jitted
-def rnea_k(cm, theta, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
+def rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
     """Inverse dynamics; writes joint torques ``tau`` (n) and per-body terms.
 
     Parameters
     ----------
-    theta, p, c : body angles, joint origins, CoGs from :func:`frames_k`
+    cs, p, c : body (cos θ, sin θ), joint origins, CoGs from :func:`frames_k`
     vb, ab : (3,) base velocity (ẋ, ẏ, ω) and acceleration, world axes
     qd, qdd : (n,) joint velocities and accelerations
     fext : (nb, 2) external force on each body, N (world)
@@ -54,7 +54,7 @@ def rnea_k(cm, theta, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
             al += qdd[k]
         elif cm.jtype[i] == PRISMATIC:
             k = cm.qidx[i]
-            ux, uy = np.cos(theta[i]), np.sin(theta[i])
+            ux, uy = cs[i, 0], cs[i, 1]
             vx += ux * qd[k]
             vy += uy * qd[k]
             # Coriolis 2 ω × (u q̇) plus the slide acceleration
@@ -95,7 +95,7 @@ def rnea_k(cm, theta, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
         if cm.jtype[i] == REVOLUTE:
             tau[k] = wrench[i, 2]
         elif cm.jtype[i] == PRISMATIC:
-            tau[k] = np.cos(theta[i]) * wrench[i, 0] + np.sin(theta[i]) * wrench[i, 1]
+            tau[k] = cs[i, 0] * wrench[i, 0] + cs[i, 1] * wrench[i, 1]
 
 
 @jitted
@@ -134,15 +134,14 @@ def inverse_dynamics(model: Model, q, qd, qdd, forces=None, bodies=None):
     vb, vm = _split(model, qd)
     abase, am = _split(model, qdd)
     nb, n = model.n_bodies, model.n_joints
-    theta, p, c = np.zeros(nb), np.zeros((nb, 2)), np.zeros((nb, 2))
-    frames_k(cm, qb, qm, theta, p, c)
+    _, cs, p, c = _frames(model, q)
     fext, fpt = np.zeros((nb, 2)), np.zeros((nb, 2))
     for body, point, force in forces or ():
         i = model.body_index(body)
         fext[i] += force
         fpt[i] = point
     tau, wrench, acc = np.zeros(n), np.zeros((nb, 6)), np.zeros((nb, 6))
-    rnea_k(cm, theta, p, c, vb, abase, vm, am, fext, fpt, tau, wrench, acc)
+    rnea_k(cm, cs, p, c, vb, abase, vm, am, fext, fpt, tau, wrench, acc)
     if bodies is None:
         mask = np.ones(nb, np.int64)
         mask[0] = 0

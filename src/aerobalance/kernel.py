@@ -178,6 +178,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     y0 = qb0[1]
     x0 = qb0[0]
     theta = np.zeros(nb)
+    cs = np.zeros((nb, 2))
     p = np.zeros((nb, 2))
     c = np.zeros((nb, 2))
     Jc = np.zeros((nb, 2, n))
@@ -197,7 +198,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     work = np.zeros_like(B)
     tmp = np.zeros(max(m_rows, n))
     Gm = np.zeros(n)
-    Je = np.zeros((2, n))
+    Je = np.zeros((1, 2, n))
     qd = np.zeros(n)
     qd_prev = np.zeros(n)
     qdd = np.zeros(n)
@@ -231,8 +232,9 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     contact = 0.0
     for k in range(n_steps + 1):
         # 1. kinematics and momentum matrix at q_k
-        frames_k(cm, qb, qm, theta, p, c)
-        cog_jacobians_k(cm, theta, p, c, Jc, Jt)
+        frames_k(cm, qb, qm, theta, cs, p, c)
+        cog_jacobians_k(cm, cs, p, c, Jc, Jt)
+        cphi, sphi = cs[0, 0], cs[0, 1]
         momentum_matrix_k(cm, full, p[0], c, Jc, Jt, Hb, Hm)
         symplectic = ipar[I_SYMPLECTIC] != 0
         if symplectic and k > 0:
@@ -243,7 +245,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
             solve3_k(Hb, col, colx)
             X[0, j], X[1, j], X[2, j] = colx[0], colx[1], colx[2]
         solve3_k(Hb, L, yv)
-        body_point_k(theta, p, ee_body, ee_local, ee)
+        body_point_k(cs, p, ee_body, ee_local, ee)
         # external force of the payload at k (DESIGN §3.8), acceleration from the previous step
         fx = 0.0
         fy = 0.0
@@ -265,11 +267,11 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         for t in range(nt):
             kind = tasks_i[t, 0]
             if kind == ROW_EE:
-                point_jacobian_k(cm, theta, p, ee_body, ee[0], ee[1], Je)
+                point_jacobian_k(cm, cs, p, ee_body, ee[0], ee[1], Je, 0)
                 kp = par[P_TRACK_GAIN]
-                _add_row(A, b, r, 1.0, 0.0, -(ee[1] - qb[1]), Je[0],
+                _add_row(A, b, r, 1.0, 0.0, -(ee[1] - qb[1]), Je[0, 0],
                          traj_vel[k, 0] + kp * (traj_pos[k, 0] - ee[0]), X, yv)
-                _add_row(A, b, r + 1, 0.0, 1.0, ee[0] - qb[0], Je[1],
+                _add_row(A, b, r + 1, 0.0, 1.0, ee[0] - qb[0], Je[0, 1],
                          traj_vel[k, 1] + kp * (traj_pos[k, 1] - ee[1]), X, yv)
                 r += 2
                 continue
@@ -316,12 +318,12 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                     # a held payload counts as the mass its vertical load stands for, at the EE
                     moment += -fy / g * (ee[0] - qb[0])
                 xs = -moment / tasks_f[t, 0]
-                qstar = xs / math.cos(qb[2]) + tasks_f[t, 1] * math.tan(qb[2]) - tasks_f[t, 2]
+                qstar = xs / cphi + tasks_f[t, 1] * sphi / cphi - tasks_f[t, 2]
                 w = (qstar - qm[j]) / dt
             elif kind == ROW_PENDULUM:
                 marm = _set_cog(cm, sets[tasks_i[t, 2]], c, p[0], cog)
                 xs = -marm / tasks_f[t, 0] * cog[0]
-                ox = math.cos(qb[2]) * tasks_f[t, 3] - math.sin(qb[2]) * tasks_f[t, 4]
+                ox = cphi * tasks_f[t, 3] - sphi * tasks_f[t, 4]
                 u = (xs - ox) / tasks_f[t, 1]
                 lawstate[t, 1] = 0.0
                 if u > 1.0 or u < -1.0:
@@ -336,7 +338,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                     marm = _set_cog(cm, sets[tasks_i[t, 2]], c, p[0], cog)
                     lawstate[t, 0] = -marm * g * cog[0]
                 mc, rs = tasks_f[t, 0], tasks_f[t, 1]
-                xs = (qm[j] + tasks_f[t, 2] - rs * math.tan(qb[2])) * math.cos(qb[2])
+                xs = (qm[j] + tasks_f[t, 2] - rs * sphi / cphi) * cphi
                 qdd_s = tasks_f[t, 3] * (mc * g * xs - lawstate[t, 0]) / (mc * rs)
                 w = qd_prev[j] + dt * qdd_s
             for jj in range(n):
@@ -404,7 +406,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         fext[ee_body, 1] = fy
         fpt[ee_body, 0] = ee[0]
         fpt[ee_body, 1] = ee[1]
-        rnea_k(cm, theta, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc)
+        rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc)
         for t in range(nt):
             if tasks_i[t, 0] == ROW_WHEEL or tasks_i[t, 0] == ROW_DYNAMIC_SLIDER:
                 set_reaction_k(wrench, sets[tasks_i[t, 2]], react)
@@ -471,23 +473,22 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         if k == n_steps:
             break
         # 5. momentum update with U_k, gravity and external forces at k (DESIGN §3.3)
-        s, cph = math.sin(qb[2]), math.cos(qb[2])
         vxp = vb[0] * L[1] - vb[1] * L[0]
         dxm = ee[0] - qb[0]
         dym = ee[1] - qb[1]
-        L[0] += dt * (-U1 * s + fx)
-        L[1] += dt * (U1 * cph - Hb[0, 0] * g + fy)
+        L[0] += dt * (-U1 * sphi + fx)
+        L[1] += dt * (U1 * cphi - Hb[0, 0] * g + fy)
         L[2] += dt * (U2 + dxm * fy - dym * fx - vxp)
         if not symplectic:
             L[2] -= dt * g * Hb[1, 2]
         # end-effector velocity at k, for the payload's acceleration at k+1
-        point_jacobian_k(cm, theta, p, ee_body, ee[0], ee[1], Je)
+        point_jacobian_k(cm, cs, p, ee_body, ee[0], ee[1], Je, 0)
         ve_prev2[0], ve_prev2[1] = ve_prev[0], ve_prev[1]
         ve_prev[0] = vb[0] - vb[2] * (ee[1] - qb[1])
         ve_prev[1] = vb[1] + vb[2] * (ee[0] - qb[0])
         for jj in range(n):
-            ve_prev[0] += Je[0, jj] * qd[jj]
-            ve_prev[1] += Je[1, jj] * qd[jj]
+            ve_prev[0] += Je[0, 0, jj] * qd[jj]
+            ve_prev[1] += Je[0, 1, jj] * qd[jj]
         # 6. PID integrals, then positions
         iy += dt * ey
         iphi += dt * qb[2]
@@ -510,7 +511,7 @@ def run_batch_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, tra
     """
     for r in prange(ipar.shape[0]):
         cmr = CompiledModel(cm.parent[r], cm.jtype[r], cm.qidx[r], cm.origin[r], cm.alpha[r], cm.mass[r],
-                            cm.inertia[r], cm.com[r], cm.ancestor[r], cm.gravity[r], cm.n_joints[r])
+                            cm.inertia[r], cm.com[r], cm.gravity[r], cm.n_joints[r])
         res = run_k(cmr, tasks_i[r], tasks_f[r], sets[r], ipar[r], par[r], winv[r], qlo[r], qhi[r], vlim[r],
                     traj_pos[r], traj_vel[r], qb0[r], qm0[r], out[r])
         status[r, 0] = res[0]

@@ -26,64 +26,80 @@ from .model.core import Model
 
 
 @jitted
-def frames_k(cm, qb, qm, theta, p, c):
-    """Body angles θ_i (rad), joint-frame origins p_i and CoGs c_i (world, m)."""
+def frames_k(cm, qb, qm, theta, cs, p, c):
+    """Body angles θ_i (rad) with (cos θ_i, sin θ_i) in ``cs``, joint-frame origins p_i and CoGs
+    c_i (world, m). One cosine/sine pair per revolute joint (and per angled fixed/prismatic
+    joint): the trigonometry is most of a step's cost."""
     theta[0] = qb[2]
+    cs[0, 0], cs[0, 1] = math.cos(qb[2]), math.sin(qb[2])
     p[0, 0], p[0, 1] = qb[0], qb[1]
     for i in range(1, cm.parent.shape[0]):
         par = cm.parent[i]
-        ct, st = math.cos(theta[par]), math.sin(theta[par])
+        ct, st = cs[par, 0], cs[par, 1]
         ox, oy = cm.origin[i, 0], cm.origin[i, 1]
         px = p[par, 0] + ct * ox - st * oy
         py = p[par, 1] + st * ox + ct * oy
         th = theta[par] + cm.alpha[i]
         if cm.jtype[i] == REVOLUTE:
             th += qm[cm.qidx[i]]
-        elif cm.jtype[i] == PRISMATIC:
+        if cm.jtype[i] == REVOLUTE or cm.alpha[i] != 0.0:
+            ct, st = math.cos(th), math.sin(th)
+        if cm.jtype[i] == PRISMATIC:
             s = qm[cm.qidx[i]]
-            px += math.cos(th) * s
-            py += math.sin(th) * s
+            px += ct * s
+            py += st * s
         theta[i] = th
+        cs[i, 0], cs[i, 1] = ct, st
         p[i, 0], p[i, 1] = px, py
     for i in range(cm.parent.shape[0]):
-        ct, st = math.cos(theta[i]), math.sin(theta[i])
+        ct, st = cs[i, 0], cs[i, 1]
         c[i, 0] = p[i, 0] + ct * cm.com[i, 0] - st * cm.com[i, 1]
         c[i, 1] = p[i, 1] + st * cm.com[i, 0] + ct * cm.com[i, 1]
 
 
 @jitted
-def body_point_k(theta, p, body, local, out):
-    """World position of a point given in a body's frame."""
-    ct, st = math.cos(theta[body]), math.sin(theta[body])
+def body_point_k(cs, p, body, local, out):
+    """World position of a point given in a body's frame (``cs`` from :func:`frames_k`)."""
+    ct, st = cs[body, 0], cs[body, 1]
     out[0] = p[body, 0] + ct * local[0] - st * local[1]
     out[1] = p[body, 1] + st * local[0] + ct * local[1]
 
 
 @jitted
-def point_jacobian_k(cm, theta, p, body, rx, ry, J):
-    """J (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (DESIGN §3.1)."""
-    J[:, :] = 0.0
-    for j in range(1, cm.parent.shape[0]):
-        if cm.ancestor[body, j] == 0 or cm.qidx[j] < 0:
-            continue
+def point_jacobian_k(cm, cs, p, body, rx, ry, J, slot):
+    """J[slot] (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (DESIGN §3.1).
+
+    Walks up the body's chain: a revolute joint at p_j gives S(r − p_j), a prismatic one its
+    slide axis. ``J`` is 3-D so a body's slot is written in place (no array view per call).
+    """
+    for k in range(J.shape[2]):
+        J[slot, 0, k] = 0.0
+        J[slot, 1, k] = 0.0
+    j = body
+    while j > 0:
         k = cm.qidx[j]
-        if cm.jtype[j] == REVOLUTE:
-            J[0, k] = -(ry - p[j, 1])
-            J[1, k] = rx - p[j, 0]
-        else:
-            J[0, k] = math.cos(theta[j])
-            J[1, k] = math.sin(theta[j])
+        if k >= 0:
+            if cm.jtype[j] == REVOLUTE:
+                J[slot, 0, k] = -(ry - p[j, 1])
+                J[slot, 1, k] = rx - p[j, 0]
+            else:
+                J[slot, 0, k] = cs[j, 0]
+                J[slot, 1, k] = cs[j, 1]
+        j = cm.parent[j]
 
 
 @jitted
-def cog_jacobians_k(cm, theta, p, c, Jc, Jt):
+def cog_jacobians_k(cm, cs, p, c, Jc, Jt):
     """CoG Jacobians Jc[i] (2 × n) and angle Jacobians Jt[i] (n) w.r.t. q_m of every body."""
-    Jt[:, :] = 0.0
     for i in range(cm.parent.shape[0]):
-        point_jacobian_k(cm, theta, p, i, c[i, 0], c[i, 1], Jc[i])
-        for j in range(1, cm.parent.shape[0]):
-            if cm.ancestor[i, j] == 1 and cm.jtype[j] == REVOLUTE:
+        point_jacobian_k(cm, cs, p, i, c[i, 0], c[i, 1], Jc, i)
+        for k in range(Jt.shape[1]):
+            Jt[i, k] = 0.0
+        j = i
+        while j > 0:
+            if cm.jtype[j] == REVOLUTE:
                 Jt[i, cm.qidx[j]] = 1.0
+            j = cm.parent[j]
 
 
 @jitted
@@ -160,48 +176,60 @@ def _split(model: Model, q):
     return q[:3].copy(), q[3:].copy()
 
 
-def frames(model: Model, q):
-    """(θ, p, c): body angles (rad), joint-frame origins and CoGs (world, m), UAV first."""
+def _frames(model: Model, q):
+    """(θ, cs, p, c) as :func:`frames_k` writes them."""
     cm = compiled(model)
     qb, qm = _split(model, q)
     nb = model.n_bodies
-    theta, p, c = np.zeros(nb), np.zeros((nb, 2)), np.zeros((nb, 2))
-    frames_k(cm, qb, qm, theta, p, c)
+    theta, cs, p, c = np.zeros(nb), np.zeros((nb, 2)), np.zeros((nb, 2)), np.zeros((nb, 2))
+    frames_k(cm, qb, qm, theta, cs, p, c)
+    return theta, cs, p, c
+
+
+def frames(model: Model, q):
+    """(θ, p, c): body angles (rad), joint-frame origins and CoGs (world, m), UAV first."""
+    theta, _, p, c = _frames(model, q)
     return theta, p, c
 
 
 def point_position(model: Model, q, body: str, local=(0.0, 0.0)) -> np.ndarray:
     """World position (m) of a point given in ``body``'s frame."""
     theta, p, _ = frames(model, q)
+    return body_point(theta, p, model.body_index(body), local)
+
+
+def body_point(theta, p, body: int, local) -> np.ndarray:
+    """World position (m) of a point given in the frame of body index ``body``, from :func:`frames`."""
+    cs = np.column_stack([np.cos(theta), np.sin(theta)])
     out = np.zeros(2)
-    body_point_k(theta, p, model.body_index(body), np.asarray(local, float), out)
+    body_point_k(cs, p, body, np.asarray(local, float), out)
     return out
 
 
 def point_jacobian(model: Model, q, body: str, local=(0.0, 0.0)) -> np.ndarray:
     """Full Jacobian (2 × (3+n)) [J_b | J_m] of a body point: ṙ = J q̇ (DESIGN §3.1)."""
     cm = compiled(model)
-    theta, p, _ = frames(model, q)
+    theta, cs, p, _ = _frames(model, q)
     bi = model.body_index(body)
     r = np.zeros(2)
-    body_point_k(theta, p, bi, np.asarray(local, float), r)
+    body_point_k(cs, p, bi, np.asarray(local, float), r)
     J = np.zeros((2, 3 + model.n_joints))
     J[0, 0] = J[1, 1] = 1.0
     J[0, 2] = -(r[1] - q[1])
     J[1, 2] = r[0] - q[0]
-    Jm = np.zeros((2, model.n_joints))
-    point_jacobian_k(cm, theta, p, bi, r[0], r[1], Jm)
-    J[:, 3:] = Jm
+    Jm = np.zeros((1, 2, model.n_joints))
+    point_jacobian_k(cm, cs, p, bi, r[0], r[1], Jm, 0)
+    J[:, 3:] = Jm[0]
     return J
 
 
 def momentum_matrix(model: Model, q, bodies=None) -> np.ndarray:
     """H = [H_b | H_m] (3 × (3+n)) about the UAV CoG; ``bodies`` restricts the sum to a set."""
     cm = compiled(model)
-    theta, p, c = frames(model, q)
+    _, cs, p, c = _frames(model, q)
     nb, n = model.n_bodies, model.n_joints
     Jc, Jt = np.zeros((nb, 2, n)), np.zeros((nb, n))
-    cog_jacobians_k(cm, theta, p, c, Jc, Jt)
+    cog_jacobians_k(cm, cs, p, c, Jc, Jt)
     mask = np.ones(nb, np.int64)
     if bodies is not None:
         from .model.compiled import body_mask

@@ -23,7 +23,6 @@ class CompiledModel(NamedTuple):
     mass: np.ndarray       # float64[nb]
     inertia: np.ndarray    # float64[nb], about the CoG
     com: np.ndarray        # float64[nb, 2], CoG in the body frame
-    ancestor: np.ndarray   # int64[nb, nb], 1 where column j is i itself or an ancestor of i
     gravity: float         # m/s², acting along -y
     n_joints: int
 
@@ -51,13 +50,7 @@ def compile_model(model: Model) -> CompiledModel:
         origin[i] = b.joint.origin
         alpha[i] = b.joint.angle
         mass[i], inertia[i], com[i] = b.mass, b.inertia, b.com
-    ancestor = np.zeros((nb, nb), np.int64)
-    for i in range(nb):
-        j = i
-        while j >= 0:
-            ancestor[i, j] = 1
-            j = parent[j]
-    return CompiledModel(parent, jtype, qidx, origin, alpha, mass, inertia, com, ancestor,
+    return CompiledModel(parent, jtype, qidx, origin, alpha, mass, inertia, com,
                          float(model.gravity), int(k))
 
 

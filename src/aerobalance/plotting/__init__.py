@@ -188,9 +188,7 @@ def wheel_figure(result):
 
 # --- the configuration drawing -----------------------------------------------------------------
 def _to_world(theta, p, body, local):
-    out = np.zeros(2)
-    kin.body_point_k(theta, p, body, np.asarray(local, float), out)
-    return out
+    return kin.body_point(theta, p, body, local)
 
 
 def _joint_place(model, theta, p, body):

@@ -46,9 +46,7 @@ def draw_uam(ax, model, q0, ee_point: str = "ee"):
     for b in model.bodies:
         ends[index[b.parent]].append(p[index[b.name]])
     for pt in model.points:
-        out = np.zeros(2)
-        kin.body_point_k(theta, p, index[pt.body], np.asarray(pt.position, float), out)
-        ends[index[pt.body]].append(out)
+        ends[index[pt.body]].append(kin.body_point(theta, p, index[pt.body], pt.position))
     for b in model.bodies:
         i = index[b.name]
         j = b.joint
@@ -70,9 +68,7 @@ def draw_uam(ax, model, q0, ee_point: str = "ee"):
         if b.mass > 0:
             ax.plot(*c[i], "o", ms=3.5, color="#d62728", zorder=6)  # CoG
     ee = model.point(ee_point)
-    out = np.zeros(2)
-    kin.body_point_k(theta, p, index[ee.body], np.asarray(ee.position, float), out)
-    return out
+    return kin.body_point(theta, p, index[ee.body], ee.position)
 
 
 def _panel(ax, scan, markers):

@@ -16,6 +16,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from ratio_table import RatioTable
 
 import aerobalance as ab
 from aerobalance import kinematics as kin
@@ -29,21 +30,15 @@ CHAPTERS_2_3 = ("initial-2r",) + STATIC + ("reaction-wheel", "arm-on-slider", "d
 R_S = (0.06, 0.03, 0.01, 0.0, -0.01, -0.03, -0.06)  # the study's r_s sweep, m (thesis §2.2)
 ROUND_OFF_DEG = 1e-12
 
-TABLE: list[tuple] = []
+TABLE = RatioTable(width=50)
+record = TABLE.record
 
 
 @pytest.fixture(scope="module", autouse=True)
 def ratio_table():
     """Print every recorded ratio once the module's tests have run."""
     yield
-    print("\n claim  T (s)  %-50s  %-11s  study" % ("quantity", "ours"))
-    for row in TABLE:
-        print(" %-5s  %5.0f  %-50s  %-11.4g  %s" % row)
-
-
-def record(claim, duration, quantity, ours, study):
-    TABLE.append((claim, duration, quantity, ours, study))
-    print(f"{claim} ({duration:.0f} s) {quantity}: {ours:.4g} (study: {study})")
+    TABLE.dump()
 
 
 _CACHE: dict = {}

@@ -14,28 +14,25 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from ratio_table import RatioTable
 
 import aerobalance as ab
 from aerobalance.scenario import Solver
 
-TABLE: list[tuple] = []
 _CACHE: dict = {}
 ROUND_OFF_DEG = 1e-10
 STUDY_SPEED = 3.0  # rad/s, thesis §4.1–4.2
 
 
+TABLE = RatioTable(width=52)
+record = TABLE.record
+
+
 @pytest.fixture(scope="module", autouse=True)
 def ratio_table():
+    """Print every recorded ratio once the module's tests have run."""
     yield
-    print("\n claim  T (s)  %-52s  %-11s  study" % ("quantity", "ours"))
-    for row in TABLE:
-        print(" %-5s  %5.0f  %-52s  %-11.4g  %s" % row)
-
-
-def record(claim, duration, quantity, ours, study):
-    TABLE.append((claim, duration, quantity, ours, study))
-    print(f"{claim} ({duration:.0f} s) {quantity}: {ours:.4g} (study: {study})")
-    return ours
+    TABLE.dump()
 
 
 def run(name, duration, label="", **changes) -> ab.Result:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 
+MUJOCO_STEPS = 1000
+
+
 def add(sub):
     p = sub.add_parser("bench", help="µs per simulated step, ours and MuJoCo's (Euler, RK4), as ratios")
     p.add_argument("presets", nargs="*", help="presets (default: all)")
@@ -25,21 +28,24 @@ def bench(args) -> int:
     t0 = time.perf_counter()
     time_scenario(preset(names[0], duration=args.duration), repeat=1)
     print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")
-    header = f"{'preset':26s} {'steps':>6s} {'first s':>8s} {'us/step':>8s}"
+    header = f"{'preset':30s} {'steps':>6s} {'first s':>8s} {'us/step':>8s}"
     if not args.no_mujoco:
         from ..validation.rollout import rollout_seconds
         header += f" {'MJ Euler':>9s} {'MJ RK4':>8s} {'Euler/ours':>10s} {'RK4/ours':>9s}"
     print(header)
-    for name in names:
-        scenario = preset(name, duration=args.duration)
-        t = time_scenario(scenario, repeat=args.repeat)
-        line = f"{name:26s} {t['steps']:6d} {t['first_call_s']:8.3f} {t['us_per_step']:8.3f}"
+    # ours for every preset first: MuJoCo's rollout leaves threads that would slow what follows
+    timed = [(name, preset(name, duration=args.duration)) for name in names]
+    timed = [(name, scenario, time_scenario(scenario, repeat=args.repeat)) for name, scenario in timed]
+    for name, scenario, t in timed:
+        line = f"{name:30s} {t['steps']:6d} {t['first_call_s']:8.3f} {t['us_per_step']:8.3f}"
         if not args.no_mujoco:
-            # open loop: MuJoCo gets our run's thrust, roll torque and joint torques per step
-            controls = base_and_joint_forces(scenario, t["data"])
+            # open loop: MuJoCo gets our run's thrust, roll torque and joint torques per step, over
+            # the first second (an open-loop replay drifts off and diverges later; the cost per
+            # step does not depend on the horizon)
+            controls = base_and_joint_forces(scenario, t["data"])[:MUJOCO_STEPS]
             cs = t["compiled"]
             start = np.concatenate([cs.qb0, cs.qm0])
-            mj = {i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=max(1, args.repeat // 2))
+            mj = {i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=args.repeat)
                   / len(controls) * 1e6 for i in ("Euler", "RK4")}
             line += (f" {mj['Euler']:9.3f} {mj['RK4']:8.3f} {mj['Euler'] / t['us_per_step']:10.1f}"
                      f" {mj['RK4'] / t['us_per_step']:9.1f}")

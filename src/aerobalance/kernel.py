@@ -16,7 +16,7 @@ from .balancing.base import (ROW_COG, ROW_DYNAMIC_SLIDER, ROW_EE, ROW_PENDULUM, 
                              ROW_WHEEL, ROW_ZRT)
 from .dynamics import rnea_k, set_reaction_k
 from .jit import jitted, jitted_parallel
-from .kinematics import body_point_k, cog_jacobians_k, frames_k, momentum_matrix_k, point_jacobian_k, solve3_k
+from .kinematics import body_point_k, cog_jacobians_k, frames_k, momentum_matrix_k, point_jacobian_k, inv3_k
 from .model.compiled import CompiledModel
 
 CAUSES = ("completed", "non-finite", "singular", "crash", "joint-limit", "velocity-limit",
@@ -188,9 +188,8 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     Hbs = np.zeros((3, 3))
     Hms = np.zeros((3, n))
     X = np.zeros((3, n))
+    Hbinv = np.zeros((3, 3))
     yv = np.zeros(3)
-    col = np.zeros(3)
-    colx = np.zeros(3)
     A = np.zeros((m_rows, n))
     b = np.zeros(m_rows)
     B = np.zeros((max(m_rows, n), max(m_rows, n)))
@@ -240,11 +239,11 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         if symplectic and k > 0:
             # the gravity moment of the last interval, taken at the new positions q_k
             L[2] -= dt * g * Hb[1, 2]
-        for j in range(n):
-            col[0], col[1], col[2] = Hm[0, j], Hm[1, j], Hm[2, j]
-            solve3_k(Hb, col, colx)
-            X[0, j], X[1, j], X[2, j] = colx[0], colx[1], colx[2]
-        solve3_k(Hb, L, yv)
+        inv3_k(Hb, Hbinv)
+        for i in range(3):
+            for j in range(n):
+                X[i, j] = Hbinv[i, 0] * Hm[0, j] + Hbinv[i, 1] * Hm[1, j] + Hbinv[i, 2] * Hm[2, j]
+            yv[i] = Hbinv[i, 0] * L[0] + Hbinv[i, 1] * L[1] + Hbinv[i, 2] * L[2]
         body_point_k(cs, p, ee_body, ee_local, ee)
         # external force of the payload at k (DESIGN §3.8), acceleration from the previous step
         fx = 0.0

@@ -44,7 +44,7 @@ from scipy.interpolate import CubicSpline
 
 from .. import kernel as K
 from ..jit import jitted
-from ..kinematics import solve3_k
+from ..kinematics import inv3_k
 from ..model.core import Model, field_error
 from ..simulate import compile_scenario, simulate
 from . import mjcf
@@ -159,7 +159,10 @@ def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, ctrl, Mbb, rhs
     rhs[0] += fb0
     rhs[1] += fb1
     rhs[2] += u2
-    solve3_k(Mbb, rhs, ab)
+    inv = np.empty((3, 3))
+    inv3_k(Mbb, inv)
+    for r in range(3):
+        ab[r] = inv[r, 0] * rhs[0] + inv[r, 1] * rhs[1] + inv[r, 2] * rhs[2]
     ctrl[bx], ctrl[by], ctrl[br] = fb0, fb1, u2
     for r in range(3, n):
         dr = idx[r]

@@ -9,6 +9,7 @@ criterion ends with that named cause and keeps its data up to there.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -83,6 +84,14 @@ def solve_start(scenario: Scenario) -> np.ndarray:
     return full(sol.x)
 
 
+@lru_cache(maxsize=32)
+def _sampled(trajectory, dt: float, n_steps: int):
+    """The trajectory's offsets and velocities on the time grid, sampled once per (trajectory,
+    Δt, steps): a sweep that leaves the trajectory alone does not resample it every run."""
+    pos, vel, _ = trajectory.sample(np.arange(n_steps + 1) * dt)
+    return pos, vel
+
+
 def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None) -> CompiledScenario:
     """Compile a scenario into the kernel's arrays (the trajectory sampled on the time grid)."""
     model = scenario.model
@@ -112,8 +121,8 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None) -> Compil
         raise ModelError(f"laws: {n_rows} task rows for {model.n_joints} joints; remove a law")
 
     n_steps = scenario.n_steps
-    t = np.arange(n_steps + 1) * scenario.dt
-    offset, vel, _ = scenario.trajectory.sample(t)
+    offset, vel = _sampled(scenario.trajectory, scenario.dt, n_steps)
+    vel = vel.copy()
     point = model.point(scenario.ee_point)
     ee0 = kin.point_position(model, q0, point.body, point.position)
     ctrl = scenario.controller

@@ -10,6 +10,9 @@ def scenario_arg(value: str, duration: float | None = None):
     from ..presets import PRESETS, preset
     from ..scenario import load
     if value in PRESETS:
+        if value.startswith("pick/") and duration:
+            raise ValueError(f"--duration: a picking preset runs its own 20 s picking path, got {duration:g} s "
+                             f"for {value}; set trajectory.total_time in a scenario file instead")
         return preset(value, duration=duration or 19.0)
     path = Path(value)
     if path.suffix == ".toml" or path.exists():

@@ -20,7 +20,7 @@ from ratio_table import RatioTable
 
 import aerobalance as ab
 from aerobalance import kinematics as kin
-from aerobalance.balancing import CounterweightArm, ReactionWheel
+from aerobalance.balancing import CounterweightArm
 from aerobalance.presets import GUESS_2R
 from aerobalance.scenario import Start
 

@@ -7,7 +7,6 @@ benchmark is ``examples/sweeps/benchmark_1000.toml``, not a test.
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess

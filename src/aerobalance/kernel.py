@@ -187,6 +187,8 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     Hm = np.zeros((3, n))
     Hbs = np.zeros((3, 3))
     Hms = np.zeros((3, n))
+    zrt_hb = np.zeros((nt, 3, 3))
+    zrt_hm = np.zeros((nt, 3, n))
     X = np.zeros((3, n))
     Hbinv = np.zeros((3, 3))
     yv = np.zeros(3)
@@ -245,6 +247,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                 X[i, j] = Hbinv[i, 0] * Hm[0, j] + Hbinv[i, 1] * Hm[1, j] + Hbinv[i, 2] * Hm[2, j]
             yv[i] = Hbinv[i, 0] * L[0] + Hbinv[i, 1] * L[1] + Hbinv[i, 2] * L[2]
         body_point_k(cs, p, ee_body, ee_local, ee)
+        point_jacobian_k(cm, cs, p, ee_body, ee[0], ee[1], Je, 0)  # for the EE rows and v_e
         # external force of the payload at k (DESIGN §3.8), acceleration from the previous step
         fx = 0.0
         fy = 0.0
@@ -266,7 +269,6 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         for t in range(nt):
             kind = tasks_i[t, 0]
             if kind == ROW_EE:
-                point_jacobian_k(cm, cs, p, ee_body, ee[0], ee[1], Je, 0)
                 kp = par[P_TRACK_GAIN]
                 _add_row(A, b, r, 1.0, 0.0, -(ee[1] - qb[1]), Je[0, 0],
                          traj_vel[k, 0] + kp * (traj_pos[k, 0] - ee[0]), X, yv)
@@ -296,17 +298,18 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                 continue
             j = tasks_i[t, 1]
             if kind == ROW_ZRT:
-                momentum_matrix_k(cm, sets[tasks_i[t, 1]], p[0], c, Jc, Jt, Hbs, Hms)
+                # kept per law: the same matrices give the arm side's momentum after the solve
+                momentum_matrix_k(cm, sets[tasks_i[t, 1]], p[0], c, Jc, Jt, zrt_hb[t], zrt_hm[t])
                 grav = 0.0
                 if tasks_f[t, 0] != 0.0:
                     if symplectic:
-                        grav = -g * Hbs[1, 2] if k > 0 else 0.0  # at q_k, paired like L
+                        grav = -g * zrt_hb[t, 1, 2] if k > 0 else 0.0  # at q_k, paired like L
                     elif k == 0:
-                        grav = -g * Hbs[1, 2]  # τ_−1 = the gravity moment at q₀ (D9)
+                        grav = -g * zrt_hb[t, 1, 2]  # τ_−1 = the gravity moment at q₀ (D9)
                     else:
                         grav = lawstate[t, 4]  # at q_{k−1}
                 target = lawstate[t, 0] + dt * (grav + lawstate[t, 1] - lawstate[t, 2])
-                _add_row(A, b, r, Hbs[2, 0], Hbs[2, 1], Hbs[2, 2], Hms[2], target, X, yv)
+                _add_row(A, b, r, zrt_hb[t, 2, 0], zrt_hb[t, 2, 1], zrt_hb[t, 2, 2], zrt_hm[t, 2], target, X, yv)
                 r += 1
                 continue
             w = 0.0
@@ -377,17 +380,16 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         for t in range(nt):
             if tasks_i[t, 0] == ROW_ZRT:
                 mask = sets[tasks_i[t, 1]]
-                momentum_matrix_k(cm, mask, p[0], c, Jc, Jt, Hbs, Hms)
-                Ka = Hbs[2, 0] * vb[0] + Hbs[2, 1] * vb[1] + Hbs[2, 2] * vb[2]
-                Pax = Hbs[0, 0] * vb[0] + Hbs[0, 2] * vb[2]
-                Pay = Hbs[1, 1] * vb[1] + Hbs[1, 2] * vb[2]
+                Ka = zrt_hb[t, 2, 0] * vb[0] + zrt_hb[t, 2, 1] * vb[1] + zrt_hb[t, 2, 2] * vb[2]
+                Pax = zrt_hb[t, 0, 0] * vb[0] + zrt_hb[t, 0, 2] * vb[2]
+                Pay = zrt_hb[t, 1, 1] * vb[1] + zrt_hb[t, 1, 2] * vb[2]
                 for jj in range(n):
-                    Ka += Hms[2, jj] * qd[jj]
-                    Pax += Hms[0, jj] * qd[jj]
-                    Pay += Hms[1, jj] * qd[jj]
+                    Ka += zrt_hm[t, 2, jj] * qd[jj]
+                    Pax += zrt_hm[t, 0, jj] * qd[jj]
+                    Pay += zrt_hm[t, 1, jj] * qd[jj]
                 tq = 0.0
                 if tasks_f[t, 0] != 0.0:
-                    lawstate[t, 4] = -g * Hbs[1, 2]
+                    lawstate[t, 4] = -g * zrt_hb[t, 1, 2]
                     # the payload hangs on the arm side: without the gravity term its load, like
                     # the arm's weight, is left to the UAV (else the arm must store its impulse)
                     if mask[ee_body] != 0:
@@ -481,7 +483,6 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         if not symplectic:
             L[2] -= dt * g * Hb[1, 2]
         # end-effector velocity at k, for the payload's acceleration at k+1
-        point_jacobian_k(cm, cs, p, ee_body, ee[0], ee[1], Je, 0)
         ve_prev2[0], ve_prev2[1] = ve_prev[0], ve_prev[1]
         ve_prev[0] = vb[0] - vb[2] * (ee[1] - qb[1])
         ve_prev[1] = vb[1] + vb[2] * (ee[0] - qb[0])

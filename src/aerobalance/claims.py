@@ -240,7 +240,9 @@ def _r18(runs):
     s = runs.summary("initial-3r", 10.0)
     v = _speed(s, "q2")
     return (f"peak q̇2 {v:.2f} rad/s (10 s, {s['termination']} at {s['simulated_time']:.2f} s)",
-            *_status(2.0 < v < 4.0, "the peak joint-2 speed is not near 3 rad/s"))
+            *_status(2.0 < v < 4.0, "our 10 s 3R run goes singular before the end; its joint-2 speed is "
+                                    "2.7 rad/s until the last 0.2 s, then blows up (docs/redundant.md)"
+                     if s["termination"] != "completed" else "the peak joint-2 speed is not near 3 rad/s"))
 
 
 def _r19(runs):

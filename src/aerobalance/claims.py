@@ -104,8 +104,9 @@ def _r7(runs):
         r = runs.roll("dual-arm-x", p) / runs.roll("pendulum", p)
         parts.append(f"{p:g} s: dual-arm-x/pendulum roll {r:.3g}×")
         ok &= r > 1
-    return ("; ".join(parts), *_status(ok, "with our assumed 2 kg counterweight arm the CoG tracking is as "
-                                           "good as the pendulum's; the study's arm masses are unknown"))
+    return ("; ".join(parts), *_status(ok, "the counterweight's start height (a free parameter the study does "
+                                           "not give) decides the order: ours, 0.19 m below the UAV, gives 0.93×; "
+                                           "0.21 m gives 1.21× (docs/claims-chapters-2-3.md)"))
 
 
 def _r8(runs):

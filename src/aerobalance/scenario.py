@@ -17,6 +17,7 @@ import tomli_w
 
 from .balancing import BalancingLaw, law_from_dict
 from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
+from .model.io import dataclass_from_dict
 from .trajectories import FigureEight, Trajectory, trajectory_from_dict
 
 
@@ -224,15 +225,6 @@ _SCENARIO_KEYS = {"name", "description", "dt", "duration", "scheme", "tracking_g
                   "trajectory", "controller", "solver", "start", "stops", "bodies", "payload"}
 
 
-def _dataclass_from(cls, d, path):
-    names = {f.name for f in dataclasses.fields(cls)}
-    check_keys(path, d, names)
-    try:
-        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
-    except TypeError as exc:
-        raise field_error(path, "a complete table", str(exc)) from None
-
-
 def scenario_from_dict(d: dict) -> Scenario:
     """Build a :class:`Scenario` from its TOML table, checking every key."""
     check_keys("scenario", d, _SCENARIO_KEYS)
@@ -241,8 +233,8 @@ def scenario_from_dict(d: dict) -> Scenario:
     ctrl = d.get("controller", {})
     check_keys("controller", ctrl, {"altitude", "roll", "feedforward"})
     controller = Controller(
-        altitude=_dataclass_from(PID, ctrl.get("altitude", dataclasses.asdict(Controller.altitude)), "controller.altitude"),
-        roll=_dataclass_from(PID, ctrl.get("roll", dataclasses.asdict(Controller.roll)), "controller.roll"),
+        altitude=dataclass_from_dict(PID, ctrl.get("altitude", dataclasses.asdict(Controller.altitude)), "controller.altitude"),
+        roll=dataclass_from_dict(PID, ctrl.get("roll", dataclasses.asdict(Controller.roll)), "controller.roll"),
         feedforward=ctrl.get("feedforward", True))
     start_d = d.get("start", {})
     check_keys("start", start_d, {"ee", "guess", "fixed"})
@@ -259,11 +251,11 @@ def scenario_from_dict(d: dict) -> Scenario:
         laws=tuple(law_from_dict(x, f"laws[{i}]") for i, x in enumerate(laws)),
         trajectory=trajectory_from_dict(d.get("trajectory", {"type": "figure-eight"})),
         controller=controller,
-        solver=_dataclass_from(Solver, d.get("solver", {}), "solver"),
+        solver=dataclass_from_dict(Solver, d.get("solver", {}), "solver"),
         start=start,
-        stops=_dataclass_from(Stops, d.get("stops", {}), "stops"),
-        bodies=_dataclass_from(BodySets, d.get("bodies", {}), "bodies"),
-        payload=_dataclass_from(Payload, d["payload"], "payload") if "payload" in d else None,
+        stops=dataclass_from_dict(Stops, d.get("stops", {}), "stops"),
+        bodies=dataclass_from_dict(BodySets, d.get("bodies", {}), "bodies"),
+        payload=dataclass_from_dict(Payload, d["payload"], "payload") if "payload" in d else None,
         dt=d.get("dt", 1e-3),
         scheme=d.get("scheme", "euler"),
         duration=d.get("duration"),

@@ -27,7 +27,8 @@ from __future__ import annotations
 import dataclasses
 from typing import ClassVar
 
-from ..model.core import ModelError, field_error
+from ..model.core import field_error
+from ..model.io import dataclass_from_dict, dataclass_to_dict
 
 N_PARAMS = 6
 
@@ -64,26 +65,11 @@ class BalancingLaw:
 
     # --- TOML round trip (contract 1) -----------------------------------------------------
     def to_dict(self) -> dict:
-        d = {"type": self.kind}
-        for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            d[f.name] = list(v) if isinstance(v, tuple) else v
-        return d
+        return dataclass_to_dict(self, type=self.kind)
 
     @classmethod
     def from_dict(cls, d: dict, path: str = "laws") -> "BalancingLaw":
-        names = {f.name: f for f in dataclasses.fields(cls)}
-        kwargs = {}
-        for k, v in d.items():
-            if k == "type":
-                continue
-            if k not in names:
-                raise field_error(f"{path}.{k}", f"a parameter of law '{cls.kind}' ({', '.join(names) or 'none'})", k)
-            kwargs[k] = tuple(v) if isinstance(v, list) else v
-        try:
-            return cls(**kwargs)
-        except TypeError as exc:
-            raise ModelError(f"{path}: {exc}") from None
+        return dataclass_from_dict(cls, d, path, f"a parameter of law '{cls.kind}'", skip=("type",))
 
     # --- helpers for subclasses -------------------------------------------------------------
     @staticmethod

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from .core import Base, Body, Joint, Model, Point, field_error
@@ -13,13 +14,32 @@ _JOINT_KEYS = {"type", "origin", "angle", "name", "position_limits", "velocity_l
 _POINT_KEYS = {"body", "position"}
 
 
-def check_keys(path: str, table, allowed: set[str]) -> None:
+def check_keys(path: str, table, allowed, what: str = "a known key") -> None:
     """Raise a one-line error for a non-table or for the first unknown key."""
     if not isinstance(table, dict):
         raise field_error(path, "a table", table)
     for key in table:
         if key not in allowed:
-            raise field_error(f"{path}.{key}", f"a known key ({', '.join(sorted(allowed))})", key)
+            raise field_error(f"{path}.{key}", f"{what} ({', '.join(sorted(allowed)) or 'none'})", key)
+
+
+def dataclass_from_dict(cls, d, path: str, what: str = "a known key", skip=()):
+    """A frozen dataclass from its TOML table: one-line errors for a non-table, an unknown key
+    (naming ``path.key``) or a missing field; arrays become tuples. ``skip`` keys are not fields."""
+    check_keys(path, d, {f.name for f in dataclasses.fields(cls)} | set(skip), what)
+    try:
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in d.items() if k not in skip})
+    except TypeError as exc:
+        raise field_error(path, "a complete table", str(exc)) from None
+
+
+def dataclass_to_dict(obj, **first) -> dict:
+    """The TOML table of a dataclass (tuples as arrays), after the ``first`` entries."""
+    d = dict(first)
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        d[f.name] = list(v) if isinstance(v, tuple) else v
+    return d
 
 
 def model_from_dict(d: dict, path: str = "model") -> Model:

@@ -8,14 +8,14 @@ They are sampled once, before the compiled loop runs.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from ..model.core import ModelError, field_error
+from ..model.core import field_error
+from ..model.io import dataclass_from_dict, dataclass_to_dict
 
 TRAJECTORIES: dict[str, type] = {}
 
@@ -46,9 +46,7 @@ class Trajectory:
         raise NotImplementedError
 
     def to_dict(self) -> dict:
-        d = {"type": self.type}
-        d.update({f.name: getattr(self, f.name) for f in dataclasses.fields(self)})
-        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
+        return dataclass_to_dict(self, type=self.type)
 
     def _positive(self, name):
         v = getattr(self, name)
@@ -122,14 +120,7 @@ def trajectory_from_dict(d: dict) -> Trajectory:
     if not isinstance(d, dict) or d.get("type") not in TRAJECTORIES:
         raise field_error("trajectory.type", f"one of {sorted(TRAJECTORIES)}", d.get("type") if isinstance(d, dict) else d)
     cls = TRAJECTORIES[d["type"]]
-    names = {f.name for f in dataclasses.fields(cls)}
-    for k in d:
-        if k != "type" and k not in names:
-            raise field_error(f"trajectory.{k}", f"a parameter of '{cls.type}' ({', '.join(sorted(names))})", k)
-    try:
-        return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items() if k != "type"})
-    except TypeError as exc:
-        raise ModelError(f"trajectory: {exc}") from None
+    return dataclass_from_dict(cls, d, "trajectory", f"a parameter of '{cls.type}'", skip=("type",))
 
 
 # trajectory modules register themselves on import

@@ -231,13 +231,13 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     fx = 0.0
     fy = 0.0
     contact = 0.0
+    symplectic = ipar[I_SYMPLECTIC] != 0
     for k in range(n_steps + 1):
         # 1. kinematics and momentum matrix at q_k
         frames_k(cm, qb, qm, theta, cs, p, c)
         cog_jacobians_k(cm, cs, p, c, Jc, Jt)
         cphi, sphi = cs[0, 0], cs[0, 1]
         momentum_matrix_k(cm, full, p[0], c, Jc, Jt, Hb, Hm)
-        symplectic = ipar[I_SYMPLECTIC] != 0
         if symplectic and k > 0:
             # the gravity moment of the last interval, taken at the new positions q_k
             L[2] -= dt * g * Hb[1, 2]
@@ -397,7 +397,6 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
                 lawstate[t, 0] = Ka
                 lawstate[t, 1] = tq
                 lawstate[t, 2] = vb[0] * Pay - vb[1] * Pax
-                lawstate[t, 3] = Ka
         # 7. inverse dynamics with backward-difference accelerations (zero at k = 0)
         for i in range(3):
             ab[i] = (vb[i] - vb_prev[i]) / dt if k > 0 else 0.0
@@ -434,7 +433,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
             if tasks_i[t, 0] == ROW_PENDULUM:
                 sat = max(sat, lawstate[t, 1])
             if tasks_i[t, 0] == ROW_ZRT:
-                karm = lawstate[t, 3]
+                karm = lawstate[t, 0]  # K_arm at k, set after the solve
         row[24] = sat
         row[25] = cm.inertia[0] * vb[2]
         row[26] = karm

@@ -21,7 +21,7 @@ import pyarrow.parquet as pq
 import aerobalance as ab
 from aerobalance import cli, sweep
 from aerobalance.model import ModelError
-from aerobalance.simulate import compile_scenario, run_compiled, solve_start
+from aerobalance.simulate import compile_scenario, run_batch, run_compiled, solve_start
 
 RS = "model.bodies.battery.joint.origin[1]"
 MASS = "model.bodies.battery.mass"
@@ -142,11 +142,12 @@ def test_bad_base_and_the_cli_line(tmp_path, capsys):
     assert capsys.readouterr().err.strip() == "aerobalance sweep: error: workers: must be >= 1, got 0"
 
 
-# --- the batch kernel --------------------------------------------------------------------------------
+# --- the batch kernel and the per-run path --------------------------------------------------------
 
 def test_batch_kernel_matches_single_runs_bit_for_bit():
-    """``kernel.run_batch_k`` (via ``sweep.run_batch``) on runs that differ in battery mass, rail
-    height, roll gain and length (a padded time axis) gives each run's ``run_k`` log exactly."""
+    """``kernel.run_batch_k`` (via ``simulate.run_batch``, the workspace scan's path) on runs that
+    differ in battery mass, rail height, roll gain and length (a padded time axis) gives each
+    run's ``run_k`` log exactly."""
     base = ab.preset("sliding-battery", duration=2.0).to_dict()
     values = [{MASS: 1.5}, {RS: -0.05, KP: 60.0}, {"trajectory.period": 1.5}]
     compiled = []
@@ -154,25 +155,60 @@ def test_batch_kernel_matches_single_runs_bit_for_bit():
         s = sweep.build_scenario(base, v)
         compiled.append(compile_scenario(s, solve_start(s)))
     assert len({c.ipar[0] for c in compiled}) == 2 and len({tuple(c.cm.mass) for c in compiled}) == 2
-    for c, (data, cause, detail, cond) in zip(compiled, sweep.run_batch(compiled)):
+    for c, (data, cause, detail, cond) in zip(compiled, run_batch(compiled)):
         ref, rcause, rdetail, rcond = run_compiled(c)
         assert data.shape == ref.shape and np.array_equal(data, ref)
         assert (cause, detail, cond) == (rcause, rdetail, rcond)
 
 
-def test_chunk_results_do_not_depend_on_how_runs_are_batched(monkeypatch):
-    """A log budget below one run puts every run in its own batch call: same records."""
-    spec = sweep.spec_from_dict({"base": "sliding-battery", "duration": 1,
-                                 "parameters": [{"path": MASS, "values": [1.5, 2.5, 3.5]}]})
+@pytest.mark.parametrize("metrics", [sweep.DEFAULT_METRICS, ("max_abs_net_moment", "joint_range.qc[1]")])
+def test_chunk_records_are_the_runs_own_summaries(metrics):
+    """Every metric of a chunk (one reused log buffer, inverse dynamics only when a metric needs
+    it) equals ``simulate(scenario).summary`` of that run, bit for bit."""
+    spec = sweep.spec_from_dict({"base": "sliding-battery", "duration": 1, "metrics": list(metrics),
+                                 "parameters": [{"path": MASS, "values": [1.5, 2.5]},
+                                                {"path": "trajectory.period", "values": [1.0, 0.5]}]})
     runs = [(r.index, r.run_id, r.values) for r in spec.runs()]
-    calls = []
-    batch = sweep.run_batch
-    monkeypatch.setattr(sweep, "run_batch", lambda compiled: calls.append(len(compiled)) or batch(compiled))
-    together = sweep.run_chunk(spec.base_dict, runs, spec.metrics)
-    monkeypatch.setattr(sweep, "LOG_BUDGET", 1.0)
-    assert sweep.run_chunk(spec.base_dict, runs, spec.metrics) == together
-    assert calls == [3, 1, 1, 1]
-    assert len({rec["metrics"]["max_abs_dx"] for rec in together}) == 3
+    records = sweep.run_chunk(spec.base_dict, runs, spec.metrics)
+    for (_, _, values), rec in zip(runs, records):
+        own = sweep.flatten(ab.simulate(spec.scenario(values)).summary)
+        assert rec["metrics"] == {m: own[m] for m in spec.metrics}
+    assert len({rec["metrics"][spec.metrics[0]] for rec in records}) == 4
+
+
+@pytest.mark.parametrize("name", ["sliding-battery", "reaction-wheel", "dynamic-sliding-battery"])
+def test_skipping_inverse_dynamics_changes_only_its_columns(name):
+    """Without inverse dynamics the state is the same bit for bit; only the reaction and torque
+    columns are NaN, except for the laws that read a reaction moment (they keep it)."""
+    from aerobalance.kernel import COLUMNS, DYNAMICS_COLUMNS, NCOL
+    scenario = ab.preset(name, duration=1.0)
+    q0 = solve_start(scenario)
+    full = run_compiled(compile_scenario(scenario, q0))[0]
+    lean = run_compiled(compile_scenario(scenario, q0, inverse_dynamics=False))[0]
+    n = scenario.model.n_joints
+    skipped = [COLUMNS.index(c) for c in DYNAMICS_COLUMNS] + list(range(NCOL + 3 * n, NCOL + 4 * n))
+    kept = [j for j in range(full.shape[1]) if j not in skipped]
+    assert np.array_equal(full[:, kept], lean[:, kept])
+    if name == "sliding-battery":
+        assert np.isnan(lean[:, skipped]).all() and np.isfinite(full[:, skipped]).all()
+    else:
+        assert np.array_equal(full, lean)
+
+
+def test_column_statistics_match_numpy():
+    """``kernel.column_stats_k`` (the summary's one pass) against numpy's reductions; a NaN
+    poisons its column only."""
+    from aerobalance.kernel import column_stats_k
+    data = np.random.default_rng(3).normal(size=(501, 7))
+    data[40, 5] = np.nan
+    stats = np.zeros((4, 7))
+    column_stats_k(data, stats)
+    good = [0, 1, 2, 3, 4, 6]
+    np.testing.assert_array_equal(stats[0, good], data[:, good].min(0))
+    np.testing.assert_array_equal(stats[1, good], data[:, good].max(0))
+    np.testing.assert_allclose(stats[2, good], (data[:, good] ** 2).sum(0), rtol=1e-13)
+    np.testing.assert_array_equal(stats[3, good], np.abs(data[1:, good]).max(0))
+    assert np.isnan(stats[:, 5]).all()
 
 
 def test_failed_and_diverged_runs_are_recorded_and_do_not_stop_the_sweep(tmp_path):

@@ -24,10 +24,12 @@ CAUSES = ("completed", "non-finite", "singular", "crash", "joint-limit", "veloci
 COMPLETED, NONFINITE, SINGULAR, CRASH, JOINT_LIMIT, VELOCITY_LIMIT, UAV_TRANSLATION, EE_ERROR = range(8)
 SOLVER_CODES = {"exact": 0, "weighted-min-norm": 1, "damped-least-squares": 2}
 
-# fixed columns of the log; then q, qd, qdd, tau (n each)
+# fixed columns of the log; then q, qd, qdd, tau (n each). Without inverse dynamics
+# (ipar[I_DYNAMICS] = 0) the reaction columns and tau are NaN.
 COLUMNS = ("t", "x", "y", "roll", "vx", "vy", "omega", "ee_x", "ee_y", "ee_x_des", "ee_y_des", "U1", "U2",
            "Px", "Py", "K", "reaction_force_x", "reaction_force_y", "reaction_moment", "net_moment",
-           "cond", "payload_fx", "payload_fy", "contact_force", "saturated", "uav_momentum", "K_arm")
+           "cond", "payload_fx", "payload_fy", "contact_force", "saturated", "uav_momentum", "K_arm",
+           "ee_error")
 NCOL = len(COLUMNS)
 
 # indices into the float parameter vector ``par``
@@ -36,8 +38,9 @@ NCOL = len(COLUMNS)
 N_PAR = 21
 # indices into the integer parameter vector ``ipar``
 (I_NSTEPS, I_SOLVER, I_EE_BODY, I_REPORT_SET, I_NS_SET, I_JOINT_LIMITS, I_VEL_LIMITS, I_PAY_ON,
- I_GRASP_STEP, I_SYMPLECTIC) = range(10)
-N_IPAR = 10
+ I_GRASP_STEP, I_SYMPLECTIC, I_DYNAMICS) = range(11)
+N_IPAR = 11
+DYNAMICS_COLUMNS = ("reaction_force_x", "reaction_force_y", "reaction_moment", "net_moment")
 
 
 @jitted
@@ -232,6 +235,15 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
     fy = 0.0
     contact = 0.0
     symplectic = ipar[I_SYMPLECTIC] != 0
+    # inverse dynamics only feeds the log, except for the laws that read a reaction moment
+    dynamics = ipar[I_DYNAMICS] != 0
+    for t in range(nt):
+        if tasks_i[t, 0] == ROW_WHEEL or tasks_i[t, 0] == ROW_DYNAMIC_SLIDER:
+            dynamics = True
+    if not dynamics:
+        tau[:] = np.nan
+        react[:] = np.nan
+    net = np.nan
     for k in range(n_steps + 1):
         # 1. kinematics and momentum matrix at q_k
         frames_k(cm, qb, qm, theta, cs, p, c)
@@ -402,18 +414,20 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
             ab[i] = (vb[i] - vb_prev[i]) / dt if k > 0 else 0.0
         for jj in range(n):
             qdd[jj] = (qd[jj] - qd_prev[jj]) / dt if k > 0 else 0.0
-        fext[ee_body, 0] = fx
-        fext[ee_body, 1] = fy
-        fpt[ee_body, 0] = ee[0]
-        fpt[ee_body, 1] = ee[1]
-        rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc)
-        for t in range(nt):
-            if tasks_i[t, 0] == ROW_WHEEL or tasks_i[t, 0] == ROW_DYNAMIC_SLIDER:
-                set_reaction_k(wrench, sets[tasks_i[t, 2]], react)
-                lawstate[t, 0] = react[2]  # T_k, used at k+1
-        set_reaction_k(wrench, all_but_base, react)
-        net = react[2]
-        set_reaction_k(wrench, sets[ipar[I_REPORT_SET]], react)
+        if dynamics:
+            fext[ee_body, 0] = fx
+            fext[ee_body, 1] = fy
+            fpt[ee_body, 0] = ee[0]
+            fpt[ee_body, 1] = ee[1]
+            rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc)
+            for t in range(nt):
+                if tasks_i[t, 0] == ROW_WHEEL or tasks_i[t, 0] == ROW_DYNAMIC_SLIDER:
+                    set_reaction_k(wrench, sets[tasks_i[t, 2]], react)
+                    lawstate[t, 0] = react[2]  # T_k, used at k+1
+            set_reaction_k(wrench, all_but_base, react)
+            net = react[2]
+            set_reaction_k(wrench, sets[ipar[I_REPORT_SET]], react)
+        ee_err = math.hypot(ee[0] - traj_pos[k, 0], ee[1] - traj_pos[k, 1])
         # log state k
         row = out[k]
         row[0] = k * dt
@@ -437,6 +451,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         row[24] = sat
         row[25] = cm.inertia[0] * vb[2]
         row[26] = karm
+        row[27] = ee_err
         for jj in range(n):
             row[NCOL + jj] = qm[jj]
             row[NCOL + n + jj] = qd[jj]
@@ -467,7 +482,7 @@ def run_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos,
         if par[P_UAV_X] > 0 and abs(qb[0] - x0) > par[P_UAV_X]:
             cause = UAV_TRANSLATION
             break
-        if par[P_EE_ERR] > 0 and math.hypot(ee[0] - traj_pos[k, 0], ee[1] - traj_pos[k, 1]) > par[P_EE_ERR]:
+        if par[P_EE_ERR] > 0 and ee_err > par[P_EE_ERR]:
             cause = EE_ERROR
             break
         if k == n_steps:
@@ -517,3 +532,27 @@ def run_batch_k(cm, tasks_i, tasks_f, sets, ipar, par, winv, qlo, qhi, vlim, tra
         status[r, 1] = res[1]
         status[r, 2] = res[2]
         status[r, 3] = res[3]
+
+
+@jitted
+def column_stats_k(data, stats):
+    """Per column of a log, one pass: min, max, sum of squares, and max |·| from step 1 (step 0
+    has zero accelerations by convention) into ``stats[0:4]``; NaN anywhere in a column makes its
+    statistics NaN, as numpy's reductions would."""
+    rows, cols = data.shape
+    stats[0, :] = np.inf
+    stats[1, :] = -np.inf
+    stats[2:4, :] = 0.0
+    bad = np.zeros(cols, np.bool_)
+    for i in range(rows):  # row by row: the log is C-ordered
+        for j in range(cols):
+            v = data[i, j]
+            bad[j] |= math.isnan(v)
+            stats[0, j] = min(stats[0, j], v)
+            stats[1, j] = max(stats[1, j], v)
+            stats[2, j] += v * v
+            if i > 0:
+                stats[3, j] = max(stats[3, j], abs(v))
+    for j in range(cols):
+        if bad[j]:
+            stats[:, j] = np.nan

@@ -14,6 +14,7 @@ from . import __version__
 from .model import model_description
 
 FORMATS = ("csv", "npz", "mat")
+DYNAMICS_METRICS = ("max_abs_reaction_moment", "max_abs_net_moment")  # need inverse dynamics
 
 
 @dataclass
@@ -42,24 +43,18 @@ class Result:
     summary: dict = field(default_factory=dict)
 
     @classmethod
-    def from_log(cls, scenario, q0, data, cause, detail_index, cond):
-        from .kernel import COLUMNS, NCOL
-        model = scenario.model
-        names = model.joint_names
-        n = len(names)
-        raw = {name: data[:, i] for i, name in enumerate(COLUMNS)}
-        cols = {k: raw[k] for k in ("t", "x", "y", "roll")}
-        cols.update({j: data[:, NCOL + i] for i, j in enumerate(names)})
-        cols.update({f"{j}_vel": data[:, NCOL + n + i] for i, j in enumerate(names)})
-        cols.update({k: raw[k] for k in ("ee_x", "ee_y", "ee_x_des", "ee_y_des", "U1", "U2")})
-        cols.update({k: raw[k] for k in ("vx", "vy", "omega")})
-        cols.update({f"{j}_acc": data[:, NCOL + 2 * n + i] for i, j in enumerate(names)})
-        cols.update({f"tau_{j}": data[:, NCOL + 3 * n + i] for i, j in enumerate(names)})
-        for k in COLUMNS[13:]:
-            cols[k] = raw[k]
-        detail = names[detail_index] if 0 <= detail_index < n else ""
+    def from_log(cls, scenario, q0, data, cause, detail_index, cond, dynamics=True):
+        """The result of a kernel log (:func:`aerobalance.kernel.run_k`); ``dynamics=False``: the
+        run skipped inverse dynamics, so its reaction and torque metrics are None."""
+        from .kernel import column_stats_k
+        index = log_index(scenario.model)
+        cols = {k: data[:, i] for k, i in index.items()}
+        names = scenario.model.joint_names
+        detail = names[detail_index] if 0 <= detail_index < len(names) else ""
         r = cls(scenario, np.asarray(q0), cols, cause, detail, float(cond))
-        r.summary = r.compute_summary()
+        stats = np.zeros((4, data.shape[1]))
+        column_stats_k(data, stats)
+        r.summary = r.compute_summary(_ColumnStats(index, stats, len(data)), dynamics)
         return r
 
     # --- access ---------------------------------------------------------------------------------
@@ -84,36 +79,37 @@ class Result:
         return np.column_stack([self["vx"], self["vy"], self["omega"]] + [self[f"{j}_vel"] for j in m.joint_names])
 
     # --- metrics ----------------------------------------------------------------------------------
-    def compute_summary(self) -> dict:
+    def compute_summary(self, stats: _ColumnStats, dynamics: bool = True) -> dict:
+        """The run's metrics from one pass of column statistics (``stats``)."""
         m = self.model
-        ee_err = np.hypot(self["ee_x"] - self["ee_x_des"], self["ee_y"] - self["ee_y_des"])
+        steps = stats.rows
+        ee_rms = math.sqrt(stats.sumsq("ee_error") / steps) if steps else 0.0
         s = {
             "scenario": self.scenario.name,
             "termination": self.termination,
             "termination_detail": self.detail,
             "condition_at_stop": self.condition if self.termination == "singular" else None,
-            "simulated_time": float(self.t[-1]) if len(self.t) else 0.0,
+            "simulated_time": float(self.t[-1]) if steps else 0.0,
             "planned_time": self.scenario.run_duration,
-            "steps": int(len(self.t)),
+            "steps": steps,
             "dt": self.scenario.dt,
-            "max_abs_roll": _max_abs(self["roll"]),
-            "max_abs_roll_deg": math.degrees(_max_abs(self["roll"])),
-            "max_roll": float(self["roll"].max()) if len(self.t) else 0.0,
-            "min_roll": float(self["roll"].min()) if len(self.t) else 0.0,
-            "max_abs_dx": _max_abs(self["x"] - self.q0[0]),
-            "max_abs_dy": _max_abs(self["y"] - self.q0[1]),
-            "ee_rms_error": float(np.sqrt(np.mean(ee_err**2))) if len(ee_err) else 0.0,
-            "ee_max_error": _max_abs(ee_err),
-            "max_abs_U2": _max_abs(self["U2"]),
-            "max_abs_reaction_moment": _max_abs(self["reaction_moment"]),
+            "max_abs_roll": stats.max_abs("roll"),
+            "max_abs_roll_deg": math.degrees(stats.max_abs("roll")),
+            "max_roll": stats.max("roll"),
+            "min_roll": stats.min("roll"),
+            "max_abs_dx": stats.max_abs("x", self.q0[0]),
+            "max_abs_dy": stats.max_abs("y", self.q0[1]),
+            "ee_rms_error": ee_rms,
+            "ee_max_error": stats.max_abs("ee_error"),
+            "max_abs_U2": stats.max_abs("U2"),
+            "max_abs_reaction_moment": stats.max_abs("reaction_moment") if dynamics else None,
             # from step 1: step 0 has zero accelerations by convention, so a law lagged by one
             # step (the wheel, DESIGN §9 D7) shows the static moment there once
-            "max_abs_net_moment": _max_abs(self["net_moment"][1:]),
-            "max_condition": _max_abs(self["cond"]),
-            "max_joint_speed": {j: _max_abs(self[f"{j}_vel"]) for j in m.joint_names},
-            "max_joint_acceleration": {j: _max_abs(self[f"{j}_acc"]) for j in m.joint_names},
-            "joint_range": {j: [float(self[j].min()), float(self[j].max())] if len(self.t) else [0, 0]
-                            for j in m.joint_names},
+            "max_abs_net_moment": stats.peak_after_start("net_moment") if dynamics else None,
+            "max_condition": stats.max_abs("cond"),
+            "max_joint_speed": {j: stats.max_abs(f"{j}_vel") for j in m.joint_names},
+            "max_joint_acceleration": {j: stats.max_abs(f"{j}_acc") for j in m.joint_names},
+            "joint_range": {j: [stats.min(j), stats.max(j)] for j in m.joint_names},
         }
         over_speed, over_range = [], []
         for b in m.moving_bodies:
@@ -125,13 +121,13 @@ class Result:
                 over_range.append(j)
         s["joints_over_speed_limit"] = over_speed
         s["joints_over_position_limit"] = over_range
-        if np.any(self["saturated"] > 0):
-            s["saturated_steps"] = int(np.sum(self["saturated"] > 0))
+        if stats.max("saturated") > 0:  # a 0/1 flag per step: its sum of squares counts them
+            s["saturated_steps"] = int(stats.sumsq("saturated"))
         for law in self.scenario.laws:
             if law.kind == "reaction-wheel":
-                speed = _max_abs(self[f"{law.joint}_vel"])
+                speed = stats.max_abs(f"{law.joint}_vel")
                 s["wheel_max_speed"] = speed
-                s["wheel_max_acceleration"] = _max_abs(self[f"{law.joint}_acc"])
+                s["wheel_max_acceleration"] = stats.max_abs(f"{law.joint}_acc")
                 s["wheel_speed_limit"] = law.speed_limit
                 s["wheel_speed_excess"] = max(0.0, speed - law.speed_limit)
         if self.scenario.payload is not None:
@@ -181,9 +177,45 @@ class Result:
         return plotting.figure_set(self, out_dir)
 
 
-def _max_abs(a) -> float:
-    a = np.asarray(a)
-    return float(np.max(np.abs(a))) if a.size else 0.0
+def log_index(model) -> dict[str, int]:
+    """Result column name → column of the kernel log, in the order the columns are presented."""
+    from .kernel import COLUMNS, NCOL
+    n = model.n_joints
+    raw = {name: i for i, name in enumerate(COLUMNS)}
+    index = {k: raw[k] for k in ("t", "x", "y", "roll")}
+    for block, fmt in enumerate(("{}", "{}_vel")):
+        index.update({fmt.format(j): NCOL + block * n + i for i, j in enumerate(model.joint_names)})
+    index.update({k: raw[k] for k in ("ee_x", "ee_y", "ee_x_des", "ee_y_des", "U1", "U2", "vx", "vy", "omega")})
+    for block, fmt in ((2, "{}_acc"), (3, "tau_{}")):
+        index.update({fmt.format(j): NCOL + block * n + i for i, j in enumerate(model.joint_names)})
+    index.update({k: raw[k] for k in COLUMNS[13:]})
+    return index
+
+
+class _ColumnStats:
+    """Named access to :func:`aerobalance.kernel.column_stats_k` of a log (zeros for an empty one)."""
+
+    def __init__(self, index: dict[str, int], stats: np.ndarray, rows: int):
+        self.index, self.stats, self.rows = index, stats, rows
+
+    def _get(self, kind: int, name: str) -> float:
+        return float(self.stats[kind, self.index[name]]) if self.rows else 0.0
+
+    def min(self, name):
+        return self._get(0, name)
+
+    def max(self, name):
+        return self._get(1, name)
+
+    def sumsq(self, name):
+        return self._get(2, name)
+
+    def peak_after_start(self, name):
+        return self._get(3, name)
+
+    def max_abs(self, name, about: float = 0.0) -> float:
+        """max |v − about| over the log (exact: subtraction is monotonic in floating point)."""
+        return max(abs(self.max(name) - about), abs(self.min(name) - about)) if self.rows else 0.0
 
 
 def load_timeseries(path) -> dict[str, np.ndarray]:

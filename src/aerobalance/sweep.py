@@ -15,9 +15,10 @@ A sweep is a TOML file::
 
 A parameter is applied by editing the base scenario's dict form and rebuilding it with
 :func:`aerobalance.scenario.scenario_from_dict`, so every run is validated like a scenario file
-and a bad value names its field. Runs are grouped into chunks; each chunk is one call of the
-compiled batch loop :func:`aerobalance.kernel.run_batch_k` (runs of equal array layout stacked),
-in a process pool (``local``) or on Ray (``ray``). Every finished run is appended to
+and a bad value names its field. Runs are grouped into chunks, each simulated run by run
+(exactly as :func:`aerobalance.simulate.simulate` would) in a process pool (``local``; forked
+from this process where that is safe, so workers start with the compiled code loaded) or on Ray
+(``ray``). Every finished run is appended to
 ``runs.jsonl`` in the output folder (flushed and fsynced), keyed by a run id that hashes the base
 scenario and the run's values, so an interrupted sweep resumes where it stopped and the tables
 ``results.csv`` and ``results.parquet`` are always rebuilt from that record.
@@ -37,6 +38,7 @@ import re
 import threading
 import time
 import tomllib
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,7 +51,6 @@ DEFAULT_METRICS = ("max_abs_roll_deg", "max_abs_dx", "max_abs_dy", "ee_max_error
 MODES = ("grid", "zip")
 RECORD = "runs.jsonl"
 TABLE = "results"
-LOG_BUDGET = 256e6  # bytes of kernel log per batch call (16 × 19 s runs of a 3-joint model: 95 MB)
 FAILED = "error"  # termination of a run that could not be built, started or simulated
 _SPEC_KEYS = {"name", "description", "base", "duration", "mode", "metrics", "parameters"}
 _SOURCES = ("values", "range", "random")
@@ -324,15 +325,14 @@ def load_spec(path) -> SweepSpec:
 
 
 # --- running a chunk (in a worker process, a Ray task or in process) ---------------------------------
-_STARTS: dict[str, np.ndarray] = {}  # balanced starts of this process, by what they depend on
+_STARTS: dict[tuple, np.ndarray] = {}  # balanced starts of this process, by what they depend on
 _START_CACHE_SIZE = 4096
 
 
 def _start(scenario) -> np.ndarray:
     """:func:`solve_start`, cached on the fields it reads (runs that only change gains share it)."""
     from .simulate import solve_start
-    d = scenario.to_dict()
-    key = json.dumps([d[k] for k in ("model", "laws", "start", "bodies", "ee_point")], sort_keys=True)
+    key = (scenario.model, scenario.laws, scenario.start, scenario.bodies, scenario.ee_point)
     if key not in _STARTS:
         if len(_STARTS) >= _START_CACHE_SIZE:
             _STARTS.pop(next(iter(_STARTS)))
@@ -340,56 +340,36 @@ def _start(scenario) -> np.ndarray:
     return _STARTS[key]
 
 
-def _stack(items, attr):
-    return np.stack([getattr(c, attr) for c in items])
+def run_chunk(base_dict: dict, runs: list[tuple[int, str, dict]], metrics: tuple[str, ...]) -> list[dict]:
+    """Simulate a chunk of runs and return their records (one dict per run, in order).
 
-
-def run_batch(compiled: list) -> list[tuple]:
-    """Run compiled scenarios of one array layout in one :func:`kernel.run_batch_k` call.
-
-    Returns per run (log array, cause code, detail index, condition number), as
-    :func:`aerobalance.simulate.run_compiled` does for one run. Runs of different lengths share
-    a padded time axis (each run reads only its own steps).
+    ``runs`` holds (index, run id, {path: value}). A run that cannot be built, started or
+    simulated gets termination ``'error'`` and its message; it never stops the chunk. Every
+    run is :func:`aerobalance.simulate.simulate`'s, step for step, into one reused log buffer;
+    inverse dynamics is skipped unless a metric reads it (the state does not depend on it).
     """
     from . import kernel as K
-    from .model.compiled import CompiledModel
-    n = len(compiled)
-    steps = max(int(c.ipar[K.I_NSTEPS]) for c in compiled)
-    cm = CompiledModel(*(_stack([c.cm for c in compiled], f) for f in CompiledModel._fields))
-    pos = np.zeros((n, steps + 1, 2))
-    vel = np.zeros((n, steps + 1, 2))
-    for r, c in enumerate(compiled):
-        pos[r, :len(c.traj_pos)] = c.traj_pos
-        vel[r, :len(c.traj_vel)] = c.traj_vel
-    out = np.zeros((n, steps + 1, K.NCOL + 4 * compiled[0].cm.n_joints))
-    status = np.zeros((n, 4))
-    K.run_batch_k(cm, _stack(compiled, "tasks_i"), _stack(compiled, "tasks_f"), _stack(compiled, "sets"),
-                  _stack(compiled, "ipar"), _stack(compiled, "par"), _stack(compiled, "winv"),
-                  _stack(compiled, "qlo"), _stack(compiled, "qhi"), _stack(compiled, "vlim"), pos, vel,
-                  _stack(compiled, "qb0"), _stack(compiled, "qm0"), out, status)
-    return [(out[r, :int(status[r, 0])], int(status[r, 1]), int(status[r, 2]), float(status[r, 3]))
-            for r in range(n)]
-
-
-def _layout(c) -> tuple:
-    """What must agree for runs to be stacked in one batch call (array shapes, not values)."""
-    return (c.cm.parent.shape[0], c.cm.n_joints, c.tasks_i.shape[0], c.sets.shape[0])
-
-
-def _batches(group):
-    """Split a group of (record, scenario, q0, compiled) so one batch's log stays within :data:`LOG_BUDGET`."""
-    from . import kernel as K
-    batch, size = [], 0.0
-    for item in group:
-        c = item[3]
-        need = 8.0 * (c.ipar[K.I_NSTEPS] + 1) * (K.NCOL + 4 * c.cm.n_joints)
-        if batch and size + need > LOG_BUDGET:
-            yield batch
-            batch, size = [], 0.0
-        batch.append(item)
-        size += need
-    if batch:
-        yield batch
+    from .results import DYNAMICS_METRICS, Result
+    from .simulate import compile_scenario, log_shape, run_compiled
+    dynamics = any(m in DYNAMICS_METRICS for m in metrics)
+    records, buffer = [], np.empty(0)
+    for index, rid, values in runs:
+        rec = {"run_id": rid, "index": index, "values": values, "metrics": {}, "error": ""}
+        records.append(rec)
+        try:  # a failed run is recorded with its cause, whatever it is
+            scenario = build_scenario(base_dict, values)
+            q0 = _start(scenario)
+            compiled = compile_scenario(scenario, q0, inverse_dynamics=dynamics)
+            size = math.prod(log_shape(compiled))
+            if buffer.size < size:
+                buffer = np.empty(size)
+            data, cause, detail, cond = run_compiled(compiled, buffer)
+            result = Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond, dynamics)
+            summary = flatten(result.summary)
+            rec["metrics"] = {m: _metric(summary.get(m)) for m in metrics}
+        except Exception as exc:
+            _fail(rec, exc, metrics)
+    return records
 
 
 def _metric(value):
@@ -398,50 +378,6 @@ def _metric(value):
     if isinstance(value, (int, float, np.floating, np.integer)):
         return float(value)
     return value
-
-
-def run_chunk(base_dict: dict, runs: list[tuple[int, str, dict]], metrics: tuple[str, ...]) -> list[dict]:
-    """Simulate a chunk of runs and return their records (one dict per run, in order).
-
-    ``runs`` holds (index, run id, {path: value}). A run that cannot be built, started or
-    simulated gets termination ``'error'`` and its message; it never stops the chunk. The batch
-    call runs on one thread: the parallelism is across workers, each of which also does Python
-    work (start solves, summaries) that threads could not share.
-    """
-    import numba
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        return _run_chunk(base_dict, runs, metrics)
-    finally:
-        numba.set_num_threads(before)
-
-
-def _run_chunk(base_dict, runs, metrics):
-    from . import kernel as K
-    from .results import Result
-    from .simulate import compile_scenario
-    records, ready = [], []
-    for index, rid, values in runs:
-        rec = {"run_id": rid, "index": index, "values": values, "metrics": {}, "error": ""}
-        records.append(rec)
-        try:
-            scenario = build_scenario(base_dict, values)
-            q0 = _start(scenario)
-            ready.append((rec, scenario, q0, compile_scenario(scenario, q0)))
-        except Exception as exc:  # a failed run is recorded with its cause, whatever it is
-            _fail(rec, exc, metrics)
-    groups: dict[tuple, list] = {}
-    for item in ready:
-        groups.setdefault(_layout(item[3]), []).append(item)
-    for batch in (b for group in groups.values() for b in _batches(group)):
-        for (rec, scenario, q0, _), (data, cause, detail, cond) in zip(batch, run_batch([b[3] for b in batch])):
-            try:
-                summary = flatten(Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond).summary)
-                rec["metrics"] = {m: _metric(summary.get(m)) for m in metrics}
-            except Exception as exc:
-                _fail(rec, exc, metrics)
-    return records
 
 
 def _fail(rec: dict, exc: Exception, metrics) -> None:
@@ -516,33 +452,49 @@ def _watch_parent() -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-def _local(chunks, job, workers: int):
-    """Yield each chunk's records as it finishes: in process for one worker, else a process pool.
+def _start_method() -> str:
+    """``fork`` where it is safe (POSIX, no numba worker threads and no other thread in this
+    process), so the workers start with every module imported and the compiled code loaded;
+    else ``spawn`` (numba's threading layers are not all safe across fork)."""
+    import multiprocessing
 
-    The pool spawns its workers: numba's OpenMP threading layer is not safe across fork.
-    """
+    from numba.np.ufunc import parallel
+    if ("fork" in multiprocessing.get_all_start_methods() and not parallel._is_initialized
+            and threading.active_count() == 1):
+        return "fork"
+    return "spawn"
+
+
+def _finished(pool, pending, todo, job):
+    from concurrent.futures import FIRST_COMPLETED, wait
+    while pending:
+        done, pending = wait(pending, return_when=FIRST_COMPLETED)
+        for future in done:
+            for chunk in itertools.islice(todo, 1):
+                pending.add(pool.submit(*job.args(chunk)))
+            yield future.result()
+
+
+@contextmanager
+def _local(chunks, job, workers: int):
+    """Each chunk's records as it finishes: in process for one worker, else a process pool
+    (started here, before any progress bar's thread, see :func:`_start_method`)."""
     workers = min(workers, len(chunks))
     if workers <= 1:
-        for chunk in chunks:
-            yield job(chunk)
+        yield (job(chunk) for chunk in chunks)
         return
     import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-    ctx = multiprocessing.get_context("spawn")
+    from concurrent.futures import ProcessPoolExecutor
+    ctx = multiprocessing.get_context(_start_method())
     with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_watch_parent) as pool:
-        pending, todo = set(), iter(chunks)
-        for chunk in itertools.islice(todo, 2 * workers):
-            pending.add(pool.submit(*job.args(chunk)))
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in done:
-                for chunk in itertools.islice(todo, 1):
-                    pending.add(pool.submit(*job.args(chunk)))
-                yield future.result()
+        todo = iter(chunks)
+        pending = {pool.submit(*job.args(chunk)) for chunk in itertools.islice(todo, 2 * workers)}
+        yield _finished(pool, pending, todo, job)
 
 
+@contextmanager
 def _ray(chunks, job, workers: int, address: str | None):
-    """Yield each chunk's records as it finishes, from Ray tasks (a cluster at ``address``, or a
+    """Each chunk's records as it finishes, from Ray tasks (a cluster at ``address``, or a
     local Ray instance of ``workers`` CPUs)."""
     try:
         import ray
@@ -558,14 +510,17 @@ def _ray(chunks, job, workers: int, address: str | None):
         task = ray.remote(num_cpus=1)(run_chunk)
         base = ray.put(job.base_dict)
         in_flight = 2 * max(workers, int(ray.cluster_resources().get("CPU", workers)))
-        pending, todo = [], iter(chunks)
-        for chunk in itertools.islice(todo, in_flight):
-            pending.append(task.remote(base, chunk, job.metrics))
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            for chunk in itertools.islice(todo, 1):
-                pending.append(task.remote(base, chunk, job.metrics))
-            yield ray.get(done[0])
+        todo = iter(chunks)
+        pending = [task.remote(base, chunk, job.metrics) for chunk in itertools.islice(todo, in_flight)]
+
+        def finished(pending):
+            while pending:
+                done, pending = ray.wait(pending, num_returns=1)
+                for chunk in itertools.islice(todo, 1):
+                    pending.append(task.remote(base, chunk, job.metrics))
+                yield ray.get(done[0])
+
+        yield finished(pending)
     finally:
         if started:
             ray.shutdown()
@@ -637,10 +592,10 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
     record.append([{"event": "start", "invocation": invocation, "sweep": spec.name, "base_hash": spec.base_hash,
                     "total": len(runs), "pending": len(todo), "executor": executor, "workers": workers,
                     "time": time.strftime("%Y-%m-%dT%H:%M:%S%z")}])
-    stream = _local(chunks, job, workers) if executor == "local" else _ray(chunks, job, workers, address)
+    executing = _local(chunks, job, workers) if executor == "local" else _ray(chunks, job, workers, address)
     computed = 0
-    with tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run", desc=spec.name,
-              disable=not progress) as bar:
+    with executing as stream, tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run",
+                                   desc=spec.name, disable=not progress) as bar:
         for records in stream:
             for rec in records:
                 rec["invocation"] = invocation

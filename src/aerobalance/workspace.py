@@ -251,10 +251,10 @@ def _run_serial(compiled, progress):
 
 
 def _run_parallel(compiled, progress, chunk):
-    """All lines in compiled batches (:func:`aerobalance.sweep.run_batch`), parallel over the
+    """All lines in compiled batches (:func:`aerobalance.simulate.run_batch`), parallel over the
     lines of a batch; only each line's last logged row is kept."""
     import numba
-    from .sweep import run_batch
+    from .simulate import run_batch
     chunk = chunk or 8 * numba.get_num_threads()
     out = []
     with _bar(len(compiled), progress) as bar:

@@ -12,10 +12,31 @@ def add(sub):
     p.add_argument("--duration", type=float, default=19.0, help="figure-eight period, s")
     p.add_argument("--repeat", type=int, default=5, help="timed repetitions (the best counts)")
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rollouts")
+    p.add_argument("--sweep", metavar="SPEC", help="instead: time a whole sweep (e.g. "
+                   "examples/sweeps/benchmark_1000.toml) and split one run into its stages")
+    p.add_argument("--workers", type=int, help="sweep processes (default: all cores)")
     p.set_defaults(func=bench)
 
 
+def bench_sweep(args) -> int:
+    from ..bench import sweep_stages, time_sweep
+    from ..sweep import default_workers, load_spec
+    spec = load_spec(args.sweep)
+    workers = args.workers or default_workers()
+    t = time_sweep(spec, workers)
+    print(f"{spec.name}: {t['runs']} runs × {spec.base.run_duration:g} s on {workers} workers: wall "
+          f"{t['wall_s']:.2f} s ({1e3 * t['wall_s'] / t['runs']:.2f} ms/run), CPU {t['cpu_s']:.2f} s")
+    parts = sweep_stages(spec)
+    python = sum(v for k, v in parts.items() if k not in ("kernel", "kernel_us_per_step"))
+    print("one run, one process (CPU ms): " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()
+                                                    if k != "kernel_us_per_step")
+          + f" (kernel {parts['kernel_us_per_step']:.3f} µs/step; Python {python:.2f} ms)")
+    return 0
+
+
 def bench(args) -> int:
+    if args.sweep:
+        return bench_sweep(args)
     import time
 
     import numpy as np

@@ -267,6 +267,25 @@ def test_local_and_ray_give_identical_tables(local_small, tmp_path):
         pq.read_table(local_small / "results.parquet")))
 
 
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_path, monkeypatch, method):
+    """Two workers, started either way (fork where safe, else spawn), give the one-process table."""
+    if method not in __import__("multiprocessing").get_all_start_methods():
+        pytest.skip(f"no {method} here")
+    monkeypatch.setattr(sweep, "_start_method", lambda: method)
+    spec = sweep.load_spec(_spec(tmp_path, SMALL))
+    sweep.run_sweep(spec, tmp_path / method, workers=2, chunk_size=1, progress=False, plots=False)
+    assert _table_csv(tmp_path / method) == _table_csv(local_small)
+
+
+def test_pool_forks_only_from_a_process_without_threads():
+    """A fresh process forks its pool; once a parallel kernel has started numba's threads it spawns."""
+    code = ("from aerobalance import sweep; print(sweep._start_method()); import numba; "
+            "numba.get_num_threads(); print(sweep._start_method())")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["fork", "spawn"]
+
+
 # --- resuming ------------------------------------------------------------------------------------------
 
 def test_sigkill_then_rerun_completes_without_computing_a_run_twice(tmp_path):

@@ -174,10 +174,10 @@ def compiled(model: Model) -> CompiledModel:
 
 
 def _split(model: Model, q):
-    q = np.asarray(q, dtype=float)
+    q = np.ascontiguousarray(q, dtype=float)  # frames_k only reads the two views: no copies
     if q.shape != (3 + model.n_joints,):
         raise ValueError(f"q: must have length 3 + n_joints = {3 + model.n_joints}, got shape {q.shape}")
-    return q[:3].copy(), q[3:].copy()
+    return q[:3], q[3:]
 
 
 def _frames(model: Model, q):
@@ -198,8 +198,10 @@ def frames(model: Model, q):
 
 def point_position(model: Model, q, body: str, local=(0.0, 0.0)) -> np.ndarray:
     """World position (m) of a point given in ``body``'s frame."""
-    theta, p, _ = frames(model, q)
-    return body_point(theta, p, model.body_index(body), local)
+    _, cs, p, _ = _frames(model, q)  # frames_k's cos/sin: body_point would recompute them
+    out = np.zeros(2)
+    body_point_k(cs, p, model.body_index(body), np.asarray(local, float), out)
+    return out
 
 
 def body_point(theta, p, body: int, local) -> np.ndarray:
@@ -251,10 +253,17 @@ def momentum(model: Model, q, qd, bodies=None) -> np.ndarray:
 def system_cog(model: Model, q, bodies=None) -> np.ndarray:
     """CoG (world, m) of the whole system or of the named bodies."""
     _, _, c = frames(model, q)
-    cm = compiled(model)
-    idx = range(model.n_bodies) if bodies is None else [model.body_index(b) for b in bodies]
-    m = np.array([cm.mass[i] for i in idx])
-    return (m[:, None] * c[list(idx)]).sum(0) / m.sum()
+    idx, m, total = _set_masses(model, None if bodies is None else tuple(bodies))
+    return (m * c[idx]).sum(0) / total
+
+
+@lru_cache(maxsize=64)
+def _set_masses(model: Model, bodies: tuple[str, ...] | None):
+    """(body indices, masses as a column, total mass) of a body set: the start solver asks for
+    the same sets' CoGs dozens of times per call."""
+    idx = np.arange(model.n_bodies) if bodies is None else np.array([model.body_index(b) for b in bodies], np.int64)
+    m = compiled(model).mass[idx]
+    return idx, m[:, None], m.sum()
 
 
 def generalized_jacobian(model: Model, q, L, body: str, local=(0.0, 0.0)):

@@ -53,31 +53,45 @@ def solve_start(scenario: Scenario) -> np.ndarray:
     model = scenario.model
     sets = SetTable(model, scenario.bodies)
     point = model.point(scenario.ee_point)
-    guess = np.zeros(model.n_joints)
-    for name, value in scenario.start.guess:
-        guess[model.joint_index(name)] = value
-    fixed = {model.joint_index(name): value for name, value in scenario.start.fixed}
-    free = [i for i in range(model.n_joints) if i not in fixed]
+    q_guess = np.zeros(3 + model.n_joints)
+    for name, value in scenario.start.guess + scenario.start.fixed:
+        q_guess[3 + model.joint_index(name)] = value
+    fixed = {model.joint_index(name) for name, _ in scenario.start.fixed}
+    free = np.array([3 + i for i in range(model.n_joints) if i not in fixed], int)
     ee = np.asarray(scenario.start.ee, float)
 
     def full(x):
-        qm = guess.copy()
-        qm[free] = x
-        for i, v in fixed.items():
-            qm[i] = v
-        return np.concatenate([[0.0, 0.0, 0.0], qm])
+        q = q_guess.copy()
+        q[free] = x
+        return q
+
+    latest = {}  # x and f of the latest residual evaluation
+    step = np.finfo(float).eps ** 0.5
 
     def residuals(x):
         q = full(x)
         res = list(kin.point_position(model, q, point.body, point.position) - ee)
         for law in scenario.laws:
             res += law.start_residuals(model, q, sets)
-        return np.asarray(res)
+        latest.update(x=x.copy(), f=np.asarray(res))
+        return latest["f"]
 
+    def jacobian(x):
+        # scipy's '2-point' differences step for step (same bits), without its ≈ 70 µs per call;
+        # least_squares asks for J where it has just evaluated f
+        f0 = latest["f"] if (x == latest["x"]).all() else residuals(x)
+        J = np.empty((len(f0), len(x)))
+        for i in range(len(x)):
+            x1 = x.copy()
+            x1[i] += step * (1.0 if x[i] >= 0 else -1.0) * max(1.0, abs(x[i]))
+            J[:, i] = (residuals(x1) - f0) / (x1[i] - x[i])
+        return J
+
+    x0 = q_guess[free]
     # Levenberg–Marquardt needs a square or over-determined system; a redundant start uses trf
-    method = "lm" if len(residuals(guess[free])) >= len(free) else "trf"
-    sol = least_squares(residuals, guess[free], xtol=1e-15, ftol=1e-15, gtol=1e-15, method=method)
-    worst = np.abs(residuals(sol.x)).max()
+    method = "lm" if len(residuals(x0)) >= len(free) else "trf"
+    sol = least_squares(residuals, x0, jac=jacobian, xtol=1e-15, ftol=1e-15, gtol=1e-15, method=method)
+    worst = np.abs(sol.fun).max()
     if worst > 1e-9:
         raise ModelError(f"start: no balanced start reaches ee = {tuple(ee)} m (residual {worst:.2e}); "
                          "change start.ee, start.guess or start.fixed")

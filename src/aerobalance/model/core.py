@@ -15,7 +15,8 @@ are functions of ``(model, q, qd, qdd)``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
+from functools import cached_property
 
 JOINT_TYPES = ("revolute", "prismatic", "fixed")
 
@@ -201,17 +202,34 @@ class Model:
         object.__setattr__(self, "bodies", tuple(ordered))
         object.__setattr__(self, "points", tuple(pts))
 
+    # kinematics.compiled looks the model up on every call: hash the nested dataclasses once
+    # per instance, not per lookup (≈ 25 µs each)
+    @cached_property
+    def _hash(self) -> int:
+        return hash(tuple(getattr(self, f.name) for f in fields(self)))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __getstate__(self):
+        # str hashes are salted per process: a hash pickled into a worker would disagree with
+        # the hash of an equal model built there
+        state = self.__dict__.copy()
+        state.pop("_hash", None)
+        return state
+
     # --- queries ---------------------------------------------------------------------------
     @property
     def n_bodies(self) -> int:
         """Number of bodies, the UAV included."""
         return len(self.bodies) + 1
 
-    @property
+    # cached: the model is immutable and these are read inside the start solver's residuals
+    @cached_property
     def moving_bodies(self) -> tuple[Body, ...]:
         return tuple(b for b in self.bodies if b.joint.type != "fixed")
 
-    @property
+    @cached_property
     def joint_names(self) -> tuple[str, ...]:
         """Joint coordinate names in ``q_m`` order."""
         return tuple(b.joint.name for b in self.moving_bodies)

@@ -149,14 +149,15 @@ def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
 
 @jitted
 def inv3_k(A, out):
-    """out = A⁻¹ for a 3 × 3 A (adjugate over determinant; H_b is symmetric positive definite)."""
+    """out = A⁻¹ for a 3 × 3 A (adjugate over determinant); returns the determinant."""
     a00, a01, a02 = A[0, 0], A[0, 1], A[0, 2]
     a10, a11, a12 = A[1, 0], A[1, 1], A[1, 2]
     a20, a21, a22 = A[2, 0], A[2, 1], A[2, 2]
     c00 = a11 * a22 - a12 * a21
     c01 = a12 * a20 - a10 * a22
     c02 = a10 * a21 - a11 * a20
-    inv = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02)
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    inv = 1.0 / det
     out[0, 0] = c00 * inv
     out[0, 1] = (a02 * a21 - a01 * a22) * inv
     out[0, 2] = (a01 * a12 - a02 * a11) * inv
@@ -166,6 +167,7 @@ def inv3_k(A, out):
     out[2, 0] = c02 * inv
     out[2, 1] = (a01 * a20 - a00 * a21) * inv
     out[2, 2] = (a00 * a11 - a01 * a10) * inv
+    return det
 
 
 # --------------------------------------------------------------------------------------

@@ -49,18 +49,26 @@ def _status(ok: bool, reason_if_not: str) -> tuple[str, str]:
     return (REPRODUCED, "") if ok else (NOT_REPRODUCED, reason_if_not)
 
 
-def _ratio_claim(a, b, minimum, what="max |roll|", metric="roll", reason=""):
-    """b/a ≥ minimum for 19 s and 10 s: ``a`` beats ``b`` by at least ``minimum``× (None: any)."""
+PERIODS = (19.0, 10.0)  # the study's two figure-eight periods, s
+_METRICS = {"roll": ("max |roll|", StudyRuns.roll), "dx": ("max |Δx|", StudyRuns.dx)}
+
+
+def _ratio_claim(num, den, holds, reason="ratio below the study's; see docs/claims-chapters-2-3.md",
+                 metric="roll", fmt=".3g", note=""):
+    """A claim on the ratios num/den of a metric ('roll' or 'dx') at both periods: ``holds(r)``
+    with r = [ratio at 19 s, ratio at 10 s]."""
+    what, get = _METRICS[metric]
+
     def ev(runs):
-        parts, ok = [], True
-        for period, need in zip((19.0, 10.0), minimum if isinstance(minimum, tuple) else (minimum, minimum)):
-            get = runs.roll if metric == "roll" else runs.dx
-            ratio = get(b, period) / max(get(a, period), 1e-300)
-            parts.append(f"{period:g} s: {ratio:.3g}×")
-            ok &= ratio >= (need if need is not None else 1.0)
-        measured = f"{what} {b} / {a}: " + ", ".join(parts)
-        return (measured, *_status(ok, reason or "ratio below the study's; see docs/claims-chapters-2-3.md"))
+        r = [get(runs, num, p) / max(get(runs, den, p), 1e-300) for p in PERIODS]
+        measured = f"{what} {num} / {den}: {r[0]:{fmt}}× (19 s), {r[1]:{fmt}}× (10 s){note}"
+        return (measured, *_status(holds(r), reason))
     return ev
+
+
+def _at_least(at_19, at_10):
+    """The ratios reach the study's factors (1: any improvement)."""
+    return lambda r: r[0] >= at_19 and r[1] >= at_10
 
 
 def _not_applicable(reason):
@@ -71,12 +79,6 @@ def _not_applicable(reason):
 
 CH23 = ("initial-2r", "sliding-battery", "pendulum", "dual-arm-x", "dual-arm-xy", "reaction-wheel",
         "arm-on-slider", "dynamic-sliding-battery")
-
-
-def _r3(runs):
-    ratios = [runs.dx("initial-2r", p) / runs.dx("sliding-battery", p) for p in (19.0, 10.0)]
-    return (f"max |Δx| initial-2r / sliding-battery: {ratios[0]:.3g}× (19 s), {ratios[1]:.3g}× (10 s)",
-            *_status(min(ratios) >= 10, "the UAV drifts more than a tenth of the unbalanced drift"))
 
 
 def _r4(runs):
@@ -90,25 +92,6 @@ def _r4(runs):
             *_status(ok, "roll does not fall monotonically with r_s"))
 
 
-def _r6(runs):
-    r = [runs.dx("sliding-battery", p) / runs.dx("pendulum", p) for p in (19.0, 10.0)]
-    return (f"max |Δx| sliding-battery / pendulum: {r[0]:.3g}× (19 s), {r[1]:.3g}× (10 s)",
-            *_status(all(1.5 < x < 3 for x in r), "lower, but 5–6× not 2×: the drift follows the mean roll, "
-                                                  "and the slider's mean roll is 11–14× the pendulum's "
-                                                  "(docs/claims-chapters-2-3.md)"))
-
-
-def _r7(runs):
-    parts, ok = [], True
-    for p in (19.0, 10.0):
-        r = runs.roll("dual-arm-x", p) / runs.roll("pendulum", p)
-        parts.append(f"{p:g} s: dual-arm-x/pendulum roll {r:.3g}×")
-        ok &= r > 1
-    return ("; ".join(parts), *_status(ok, "the counterweight's start height (a free parameter the study does "
-                                           "not give) decides the order: ours, 0.19 m below the UAV, gives 0.93×; "
-                                           "0.21 m gives 1.21× (docs/claims-chapters-2-3.md)"))
-
-
 def _r8(runs):
     s_xy, s_x = runs.summary("dual-arm-xy", 19.0), runs.summary("dual-arm-x", 19.0)
     dy = s_xy["max_abs_dy"] / s_x["max_abs_dy"]
@@ -118,8 +101,7 @@ def _r8(runs):
 
 
 def _r9(runs):
-    ev = _ratio_claim("reaction-wheel", "pendulum", (5.0, 6.6))
-    measured, status, reason = ev(runs)
+    measured, status, reason = _ratio_claim("pendulum", "reaction-wheel", _at_least(5.0, 6.6))(runs)
     speed = runs.summary("reaction-wheel", 10.0).get("wheel_max_speed", float("nan"))
     acc = runs.summary("reaction-wheel", 10.0).get("wheel_max_acceleration", float("nan"))
     return (f"{measured}; wheel (10 s) {speed:.0f} rad/s, {acc:.0f} rad/s²", status, reason)
@@ -127,7 +109,7 @@ def _r9(runs):
 
 def _r10(runs):
     worst = []
-    for p in (19.0, 10.0):
+    for p in PERIODS:
         best = min(CH23, key=lambda n: runs.roll(n, p))
         worst.append(best)
     s = runs.summary("arm-on-slider", 10.0)
@@ -135,18 +117,6 @@ def _r10(runs):
             f" over limits: {s['joints_over_speed_limit'] + s['joints_over_position_limit'] or 'none'}",
             *_status(all(w == "arm-on-slider" for w in worst) and not s["joints_over_speed_limit"],
                      "another preset has lower roll, or a joint exceeds its limits"))
-
-
-def _r11(runs):
-    ratios = [runs.roll("dynamic-sliding-battery", p) / max(runs.roll("arm-on-slider", p), 1e-300) for p in (19.0, 10.0)]
-    return (f"roll dynamic-sliding-battery / arm-on-slider: {ratios[0]:.2g}× (19 s), {ratios[1]:.2g}× (10 s)",
-            *_status(min(ratios) >= 30, "ratio below two orders of magnitude"))
-
-
-def _r12(runs):
-    ratios = [runs.dx("dynamic-sliding-battery", p) / runs.dx("arm-on-slider", p) for p in (19.0, 10.0)]
-    return (f"max |Δx| dynamic-sliding-battery / arm-on-slider: {ratios[0]:.3g} (19 s), {ratios[1]:.3g} (10 s)",
-            *_status(all(r < 1 for r in ratios), "the dynamic battery's displacement is not smaller"))
 
 
 def _r13(runs):
@@ -159,22 +129,34 @@ def _r13(runs):
 
 CLAIMS: tuple[Claim, ...] = (
     Claim("R1", "2.2", "static sliding battery vs no balancing, 19 s: max roll ≥ 40× lower",
-          _ratio_claim("sliding-battery", "initial-2r", (40.0, None))),
+          _ratio_claim("initial-2r", "sliding-battery", _at_least(40.0, 1.0))),
     Claim("R2", "2.2", "same, 10 s: max roll ≥ 27× lower",
-          _ratio_claim("sliding-battery", "initial-2r", (None, 27.0))),
-    Claim("R3", "2.2", "static sliding battery: the UAV stays at its initial x", _r3),
+          _ratio_claim("initial-2r", "sliding-battery", _at_least(1.0, 27.0))),
+    Claim("R3", "2.2", "static sliding battery: the UAV stays at its initial x",
+          _ratio_claim("initial-2r", "sliding-battery", lambda r: min(r) >= 10,
+                       "the UAV drifts more than a tenth of the unbalanced drift", metric="dx")),
     Claim("R4", "2.2", "roll falls monotonically as r_s decreases", _r4),
     Claim("R5", "2.3", "pendulum vs sliding battery: max roll ≥ 1.8× (19 s), ≥ 1.9× (10 s) lower",
-          _ratio_claim("pendulum", "sliding-battery", (1.8, 1.9),
-                       reason="the ratio depends on the assumed arm and pendulum sizes; see docs/claims-chapters-2-3.md")),
+          _ratio_claim("sliding-battery", "pendulum", _at_least(1.8, 1.9),
+                       "the ratio depends on the assumed arm and pendulum sizes; see docs/claims-chapters-2-3.md")),
     Claim("R6", "2.3", "pendulum vs sliding battery: UAV x displacement about 2× lower",
-          _r6),
-    Claim("R7", "2.4", "dual arm (v_y = 0): roll and displacement worse than the earlier methods, especially the pendulum", _r7),
+          _ratio_claim("sliding-battery", "pendulum", lambda r: all(1.5 < x < 3 for x in r),
+                       "lower, but 5–6× not 2×: the drift follows the mean roll, and the slider's mean roll "
+                       "is 11–14× the pendulum's (docs/claims-chapters-2-3.md)", metric="dx")),
+    Claim("R7", "2.4", "dual arm (v_y = 0): roll and displacement worse than the earlier methods, especially the pendulum",
+          _ratio_claim("dual-arm-x", "pendulum", lambda r: all(x > 1 for x in r),
+                       "the counterweight's start height (a free parameter the study does not give) decides the "
+                       "order: ours, 0.19 m below the UAV, gives 0.93×; 0.21 m gives 1.21× "
+                       "(docs/claims-chapters-2-3.md)")),
     Claim("R8", "2.4", "dual arm, y-momentum variant: y translation almost cancelled, roll higher", _r8),
     Claim("R9", "3.1", "reaction wheel vs pendulum: max roll ≥ 5× (19 s), ≥ 6.6× (10 s) lower; wheel speed infeasible", _r9),
     Claim("R10", "3.2", "arm on sliding battery: lowest roll of all chapter 2–3 methods; joints feasible", _r10),
-    Claim("R11", "3.3", "dynamic sliding battery vs arm-on-slider: roll about two orders of magnitude higher", _r11),
-    Claim("R12", "3.3", "dynamic sliding battery vs arm-on-slider: displacement slightly smaller", _r12),
+    Claim("R11", "3.3", "dynamic sliding battery vs arm-on-slider: roll about two orders of magnitude higher",
+          _ratio_claim("dynamic-sliding-battery", "arm-on-slider", lambda r: min(r) >= 30,
+                       "ratio below two orders of magnitude", fmt=".2g")),
+    Claim("R12", "3.3", "dynamic sliding battery vs arm-on-slider: displacement slightly smaller",
+          _ratio_claim("dynamic-sliding-battery", "arm-on-slider", lambda r: all(x < 1 for x in r),
+                       "the dynamic battery's displacement is not smaller", metric="dx")),
     Claim("R13", "3.3", "dynamic vs arm-on-slider: revolute speeds similar, prismatic more than double", _r13),
 )
 
@@ -223,20 +205,6 @@ def _speed(s, joint):
     return s["max_joint_speed"][joint]
 
 
-def _r16(runs):
-    r19 = runs.roll("initial-3r", 19.0) / runs.roll("initial-2r", 19.0)
-    r10 = runs.roll("initial-3r", 10.0) / runs.roll("initial-2r", 10.0)
-    return (f"roll initial-3r / initial-2r: {r19:.2f}× (19 s), {r10:.2f}× (10 s)",
-            *_status(r19 > 1 and r10 < 1, "our 3R roll is lower at 19 s too; the 3R preset's row and start "
-                                          "are assumptions of the redundant-arm study (docs/redundant.md)"))
-
-
-def _r17(runs):
-    r = [runs.dx("initial-3r", p) / runs.dx("initial-2r", p) for p in (19.0, 10.0)]
-    return (f"max |Δx| initial-3r / initial-2r: {r[0]:.2f}× (19 s), {r[1]:.2f}× (10 s)",
-            *_status(max(r) < 1, "the 3R arm does not translate less"))
-
-
 def _r18(runs):
     s = runs.summary("initial-3r", 10.0)
     v = _speed(s, "q2")
@@ -254,23 +222,11 @@ def _r19(runs):
             *_status(speed < 1 and roll > 1, "DLS does not trade speed for roll"))
 
 
-def _r20(runs):
-    r = [runs.roll("sliding-battery-3r", p) / runs.roll("sliding-battery", p) for p in (19.0, 10.0)]
-    return (f"roll sliding-battery-3r / sliding-battery: {r[0]:.2g}× (19 s), {r[1]:.2g}× (10 s)",
-            *_status(max(r) < 0.3, "the 3R battery's roll is not an order lower"))
-
-
 def _r21(runs):
     s = runs.summary("sliding-battery-3r", 10.0)
     dx = runs.dx("sliding-battery-3r", 19.0) / runs.dx("sliding-battery", 19.0)
     return (f"max |Δx| 3R/2R {dx:.3g}× (19 s); peak q̇2 {_speed(s, 'q2'):.2f} rad/s (10 s)",
             *_status(0.3 < dx < 3, "ours translates far less: with zero roll the thrust never tilts"))
-
-
-def _r22(runs):
-    dx = [runs.dx("arm-on-slider-3r", p) / runs.dx("arm-on-slider", p) for p in (19.0, 10.0)]
-    return (f"max |Δx| arm-on-slider-3r / arm-on-slider: {dx[0]:.2f}×, {dx[1]:.2f}×; both rolls at round-off",
-            *_status(all(0.5 < r < 2 for r in dx), "translations not similar"))
 
 
 def _r23(runs):
@@ -360,13 +316,22 @@ def _r31(runs):
 CLAIMS = CLAIMS + (
     Claim("R14", "3.4", "workspace: only joint position and velocity limits stop a run; the workspace is asymmetric", _r14),
     Claim("R15", "3.4", "decoupled dynamic battery: larger workspace than arm-on-slider, especially upward", _r15),
-    Claim("R16", "4.1", "3R vs 2R, no compensation: roll higher at 19 s, slightly lower at 10 s", _r16),
-    Claim("R17", "4.1", "3R vs 2R: translation better at both durations", _r17),
+    Claim("R16", "4.1", "3R vs 2R, no compensation: roll higher at 19 s, slightly lower at 10 s",
+          _ratio_claim("initial-3r", "initial-2r", lambda r: r[0] > 1 and r[1] < 1,
+                       "our 3R roll is lower at 19 s too; the 3R preset's row and start are assumptions of "
+                       "the redundant-arm study (docs/redundant.md)", fmt=".2f")),
+    Claim("R17", "4.1", "3R vs 2R: translation better at both durations",
+          _ratio_claim("initial-3r", "initial-2r", lambda r: max(r) < 1, "the 3R arm does not translate less",
+                       metric="dx", fmt=".2f")),
     Claim("R18", "4.1", "3R, 10 s: joint-2 speed reaches 3 rad/s", _r18),
     Claim("R19", "4.1", "damped least squares lowers joint speeds but raises roll", _r19),
-    Claim("R20", "4.2", "3R + static battery vs 2R + static battery: roll about an order lower", _r20),
+    Claim("R20", "4.2", "3R + static battery vs 2R + static battery: roll about an order lower",
+          _ratio_claim("sliding-battery-3r", "sliding-battery", lambda r: max(r) < 0.3,
+                       "the 3R battery's roll is not an order lower", fmt=".2g")),
     Claim("R21", "4.2", "same: translation similar; q̇2 almost 3 rad/s", _r21),
-    Claim("R22", "4.3", "3R on slider vs 2R on slider: translation and roll very similar", _r22),
+    Claim("R22", "4.3", "3R on slider vs 2R on slider: translation and roll very similar",
+          _ratio_claim("arm-on-slider-3r", "arm-on-slider", lambda r: all(0.5 < x < 2 for x in r),
+                       "translations not similar", metric="dx", fmt=".2f", note="; both rolls at round-off")),
     Claim("R23", "4.3", "same: slider slightly faster, arm joints slightly slower", _r23),
     Claim("R24", "4.3", "same: slider excursion almost halved", _r24),
     Claim("R25", "5.3", "load pick: 2R without compensation unstable", _r25),

@@ -16,7 +16,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from ratio_table import RatioTable
+from study_runs import RatioTable, preset_run
 
 import aerobalance as ab
 from aerobalance import kinematics as kin
@@ -32,27 +32,12 @@ ROUND_OFF_DEG = 1e-12
 
 TABLE = RatioTable(width=50)
 record = TABLE.record
-
-
-@pytest.fixture(scope="module", autouse=True)
-def ratio_table():
-    """Print every recorded ratio once the module's tests have run."""
-    yield
-    TABLE.dump()
-
-
-_CACHE: dict = {}
+ratio_table = TABLE.fixture()
 
 
 def run(name, duration, label="", **changes) -> ab.Result:
-    """The preset run once per (name, duration, label); ``changes`` are scenario fields (the
-    label names the variant so that each sensitivity run is cached too)."""
-    key = (name, duration, label)
-    if key not in _CACHE:
-        result = ab.simulate(ab.preset(name, duration=duration, **changes))
-        assert result.termination == "completed", (key, result.termination)
-        _CACHE[key] = result
-    return _CACHE[key]
+    """The completed preset run (``changes``: scenario fields; the label names the variant)."""
+    return preset_run(name, duration, label, **changes)
 
 
 def summary(name, duration, label="", **changes) -> dict:

@@ -23,6 +23,7 @@ from typing import ClassVar
 
 import numpy as np
 import pytest
+from study_runs import preset_run
 
 import aerobalance as ab
 from aerobalance import kinematics as kin
@@ -37,17 +38,9 @@ DURATIONS = (19.0, 10.0)
 LAW_PRESETS = ("sliding-battery", "pendulum", "dual-arm-x", "dual-arm-xy", "reaction-wheel", "arm-on-slider",
                "dynamic-sliding-battery")
 
-_CACHE: dict = {}
-
-
 def run(name, duration=10.0, dt=1e-3) -> ab.Result:
-    """A preset's figure-eight run, once per (name, duration, Δt)."""
-    key = (name, duration, dt)
-    if key not in _CACHE:
-        result = ab.simulate(ab.preset(name, duration=duration, dt=dt))
-        assert result.termination == "completed", (key, result.termination)
-        _CACHE[key] = result
-    return _CACHE[key]
+    """A preset's completed figure-eight run, once per (name, duration, Δt)."""
+    return preset_run(name, duration, f"dt={dt!r}", dt=dt)
 
 
 # --- T is the rate of the arm's angular momentum -----------------------------------------------

@@ -14,32 +14,23 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from ratio_table import RatioTable
+from study_runs import RatioTable, preset_run
 
 import aerobalance as ab
 from aerobalance.scenario import Solver
 
-_CACHE: dict = {}
 ROUND_OFF_DEG = 1e-10
 STUDY_SPEED = 3.0  # rad/s, thesis §4.1–4.2
 
 
 TABLE = RatioTable(width=52)
 record = TABLE.record
-
-
-@pytest.fixture(scope="module", autouse=True)
-def ratio_table():
-    """Print every recorded ratio once the module's tests have run."""
-    yield
-    TABLE.dump()
+ratio_table = TABLE.fixture()
 
 
 def run(name, duration, label="", **changes) -> ab.Result:
-    key = (name, duration, label)
-    if key not in _CACHE:
-        _CACHE[key] = ab.simulate(ab.preset(name, duration=duration, **changes))
-    return _CACHE[key]
+    """The preset run, completed or not (the exact 10 s 3R run stops singular)."""
+    return preset_run(name, duration, label, completed=False, **changes)
 
 
 def window(name, duration):

@@ -465,14 +465,23 @@ def _start_method() -> str:
     return "spawn"
 
 
-def _finished(pool, pending, todo, job):
-    from concurrent.futures import FIRST_COMPLETED, wait
-    while pending:
-        done, pending = wait(pending, return_when=FIRST_COMPLETED)
-        for future in done:
-            for chunk in itertools.islice(todo, 1):
-                pending.add(pool.submit(*job.args(chunk)))
-            yield future.result()
+class _InFlight:
+    """Chunks kept submitted to an executor, ``count`` at a time, the first ones at once (so a
+    local pool starts its workers before any progress bar's thread); iterating yields each
+    chunk's records as it finishes. ``wait(pending)`` → (finished, still pending)."""
+
+    def __init__(self, chunks, count: int, submit, wait, collect):
+        self.todo = iter(chunks)
+        self.submit, self.wait, self.collect = submit, wait, collect
+        self.pending = [submit(chunk) for chunk in itertools.islice(self.todo, count)]
+
+    def __iter__(self):
+        while self.pending:
+            done, pending = self.wait(self.pending)
+            self.pending = list(pending)
+            for item in done:
+                self.pending += [self.submit(chunk) for chunk in itertools.islice(self.todo, 1)]
+                yield self.collect(item)
 
 
 @contextmanager
@@ -484,12 +493,11 @@ def _local(chunks, job, workers: int):
         yield (job(chunk) for chunk in chunks)
         return
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
     ctx = multiprocessing.get_context(_start_method())
     with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_watch_parent) as pool:
-        todo = iter(chunks)
-        pending = {pool.submit(*job.args(chunk)) for chunk in itertools.islice(todo, 2 * workers)}
-        yield _finished(pool, pending, todo, job)
+        yield _InFlight(chunks, 2 * workers, lambda chunk: pool.submit(*job.args(chunk)),
+                        lambda pending: wait(pending, return_when=FIRST_COMPLETED), Future.result)
 
 
 @contextmanager
@@ -510,17 +518,8 @@ def _ray(chunks, job, workers: int, address: str | None):
         task = ray.remote(num_cpus=1)(run_chunk)
         base = ray.put(job.base_dict)
         in_flight = 2 * max(workers, int(ray.cluster_resources().get("CPU", workers)))
-        todo = iter(chunks)
-        pending = [task.remote(base, chunk, job.metrics) for chunk in itertools.islice(todo, in_flight)]
-
-        def finished(pending):
-            while pending:
-                done, pending = ray.wait(pending, num_returns=1)
-                for chunk in itertools.islice(todo, 1):
-                    pending.append(task.remote(base, chunk, job.metrics))
-                yield ray.get(done[0])
-
-        yield finished(pending)
+        yield _InFlight(chunks, in_flight, lambda chunk: task.remote(base, chunk, job.metrics),
+                        lambda pending: ray.wait(pending, num_returns=1), ray.get)
     finally:
         if started:
             ray.shutdown()

@@ -62,31 +62,25 @@ def time_sweep(spec, workers: int) -> dict:
 
 
 def sweep_stages(spec, n: int = 40) -> dict:
-    """CPU milliseconds per run of each stage of a sweep run (as :func:`aerobalance.sweep.run_chunk`
-    does them), in this process over the first ``n`` runs, and the kernel's µs per step."""
-    from . import kernel as K
-    from .results import DYNAMICS_METRICS, Result
-    from .simulate import log_shape, solve_start
-    dynamics = any(m in DYNAMICS_METRICS for m in spec.metrics)
-    clock = dict.fromkeys(("build", "start", "compile", "kernel", "summary"), 0.0)
+    """CPU milliseconds per run of each stage of a sweep run (:class:`aerobalance.sweep.RunPath`,
+    the balanced start solved afresh), in this process over the first ``n`` runs, and the
+    kernel's µs per step."""
+    from .sweep import RunPath, clear_start_cache
+    path = RunPath(spec.metrics)
+    clock: dict[str, float] = {}
+    last = [time.process_time()]
+
+    def lap(stage):
+        now = time.process_time()
+        clock[stage] = clock.get(stage, 0.0) + now - last[0]
+        last[0] = now
+
+    runs = spec.runs()[:n]
+    clear_start_cache()
     steps = 0
-    for run in spec.runs()[:n]:
-        t = [time.process_time()]
-        scenario = spec.scenario(run.values)
-        t.append(time.process_time())
-        q0 = solve_start(scenario)
-        t.append(time.process_time())
-        cs = compile_scenario(scenario, q0, inverse_dynamics=dynamics)
-        buffer = np.empty(int(np.prod(log_shape(cs))))
-        t.append(time.process_time())
-        data, cause, detail, cond = run_compiled(cs, buffer)
-        t.append(time.process_time())
-        Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond, dynamics)
-        t.append(time.process_time())
-        for stage, a, b in zip(clock, t, t[1:]):
-            clock[stage] += b - a
-        steps += len(data)
-    runs = min(n, len(spec.runs()))
-    out = {stage: 1e3 * seconds / runs for stage, seconds in clock.items()}
+    for run in runs:
+        last[0] = time.process_time()
+        steps += path.summary(spec.base_dict, run.values, lap)["steps"]
+    out = {stage: 1e3 * seconds / len(runs) for stage, seconds in clock.items()}
     out["kernel_us_per_step"] = 1e6 * clock["kernel"] / steps
     return out

@@ -340,32 +340,56 @@ def _start(scenario) -> np.ndarray:
     return _STARTS[key]
 
 
+def clear_start_cache() -> None:
+    """Forget this process's balanced starts (a benchmark times the start solve afresh)."""
+    _STARTS.clear()
+
+
+class RunPath:
+    """How a sweep simulates one run: :func:`aerobalance.simulate.simulate`'s steps, into one log
+    buffer reused across runs, with inverse dynamics only when a wanted metric reads it (the
+    state does not depend on it). ``lap(stage)`` is called after each stage (build, start,
+    compile, kernel, summary): the benchmark times them there."""
+
+    def __init__(self, metrics):
+        from .results import DYNAMICS_METRICS
+        self.dynamics = any(m in DYNAMICS_METRICS for m in metrics)
+        self.buffer = np.empty(0)
+
+    def summary(self, base_dict: dict, values: dict, lap=lambda stage: None) -> dict:
+        """The flattened summary of the base scenario with ``values`` applied."""
+        from . import kernel as K
+        from .results import Result
+        from .simulate import compile_scenario, log_shape, run_compiled
+        scenario = build_scenario(base_dict, values)
+        lap("build")
+        q0 = _start(scenario)
+        lap("start")
+        compiled = compile_scenario(scenario, q0, inverse_dynamics=self.dynamics)
+        size = math.prod(log_shape(compiled))
+        if self.buffer.size < size:
+            self.buffer = np.empty(size)
+        lap("compile")
+        data, cause, detail, cond = run_compiled(compiled, self.buffer)
+        lap("kernel")
+        result = Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond, self.dynamics)
+        lap("summary")
+        return flatten(result.summary)
+
+
 def run_chunk(base_dict: dict, runs: list[tuple[int, str, dict]], metrics: tuple[str, ...]) -> list[dict]:
-    """Simulate a chunk of runs and return their records (one dict per run, in order).
+    """Simulate a chunk of runs (:class:`RunPath`) and return their records, one dict per run.
 
     ``runs`` holds (index, run id, {path: value}). A run that cannot be built, started or
-    simulated gets termination ``'error'`` and its message; it never stops the chunk. Every
-    run is :func:`aerobalance.simulate.simulate`'s, step for step, into one reused log buffer;
-    inverse dynamics is skipped unless a metric reads it (the state does not depend on it).
+    simulated gets termination ``'error'`` and its message; it never stops the chunk.
     """
-    from . import kernel as K
-    from .results import DYNAMICS_METRICS, Result
-    from .simulate import compile_scenario, log_shape, run_compiled
-    dynamics = any(m in DYNAMICS_METRICS for m in metrics)
-    records, buffer = [], np.empty(0)
+    path = RunPath(metrics)
+    records = []
     for index, rid, values in runs:
         rec = {"run_id": rid, "index": index, "values": values, "metrics": {}, "error": ""}
         records.append(rec)
         try:  # a failed run is recorded with its cause, whatever it is
-            scenario = build_scenario(base_dict, values)
-            q0 = _start(scenario)
-            compiled = compile_scenario(scenario, q0, inverse_dynamics=dynamics)
-            size = math.prod(log_shape(compiled))
-            if buffer.size < size:
-                buffer = np.empty(size)
-            data, cause, detail, cond = run_compiled(compiled, buffer)
-            result = Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond, dynamics)
-            summary = flatten(result.summary)
+            summary = path.summary(base_dict, values)
             rec["metrics"] = {m: _metric(summary.get(m)) for m in metrics}
         except Exception as exc:
             _fail(rec, exc, metrics)

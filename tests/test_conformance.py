@@ -1,11 +1,12 @@
 """The shared conformance suite of the balancing laws (issues 3 and 4; scikit-learn's
 ``check_estimator`` idea).
 
-Every law in :data:`aerobalance.balancing.REGISTRY` is checked against the numbered contract of
+Every law in :func:`aerobalance.balancing.registry` — the study's and any registered plug-in (the
+docs' own, ``tests/conftest.py``) — is checked against the numbered contract of
 :mod:`aerobalance.balancing.base`, so a law added later joins without touching this file. Each law
-runs in an example scenario: the first preset whose laws include its kind; a registered law that
-no preset uses fails here, so its author adds one. Exactness at rest (DESIGN §9 D3) is checked for
-every preset in ``test_core.py``, which therefore covers every law as well.
+runs in an example scenario: its own ``example()``, else the first preset whose laws include its
+kind; a law with neither fails here, so its author adds one. Exactness at rest is checked here for
+every law and in ``test_core.py`` for every preset.
 """
 
 from __future__ import annotations
@@ -21,21 +22,27 @@ import pytest
 import tomli_w
 
 import aerobalance as ab
-from aerobalance.balancing import REGISTRY, law_from_dict
-from aerobalance.balancing import base as law_base
+from aerobalance import stages
+from aerobalance.balancing import law_from_dict, registry
+from aerobalance.balancing.base import slots
+from aerobalance.balancing.dispatch import law_rows
 from aerobalance.model import ModelError
+from aerobalance.run_data import make_data
 from aerobalance.scenario import SetTable
-from aerobalance.simulate import solve_start
+from aerobalance.simulate import compile_scenario, solve_start
 
-KINDS = sorted(REGISTRY)
+KINDS = sorted(registry())
 SHORT = 1.0  # s of the 10 s figure-eight: every path of a law runs, in ~1000 steps
-ROW_CODES = {getattr(law_base, n) for n in dir(law_base) if n.startswith("ROW_")} - {law_base.ROW_EE}
 START_TOL = 1e-9  # what solve_start demands of every residual
+AT_REST = 1e-12  # rad of roll a law may leave at rest over its first steps (round-off)
 
 
 @lru_cache(maxsize=None)
 def example(kind: str):
-    """(scenario, law): the first preset using the law, cut to ``SHORT`` seconds."""
+    """(scenario, law): the law's own example or the first preset using it, cut to ``SHORT`` seconds."""
+    own = registry()[kind].example()
+    if own is not None:
+        return own.replace(duration=SHORT), next(law for law in own.laws if law.kind == kind)
     for name in ab.preset_names():
         s = ab.preset(name, duration=10.0)
         for law in s.laws:
@@ -56,7 +63,7 @@ def _run(kind: str):
 
 def test_every_registered_law_is_checked():
     assert KINDS, "the registry is empty"
-    for kind, cls in REGISTRY.items():
+    for kind, cls in registry().items():
         assert cls.kind == kind
         assert isinstance(cls.n_rows, int) and cls.n_rows >= 1
 
@@ -113,16 +120,46 @@ def test_parameters_round_trip_through_toml(kind):
 
 
 @pytest.mark.parametrize("kind", KINDS)
-def test_compile_gives_kernel_data_within_n_params(kind):
+def test_compile_gives_its_params_record(kind):
     s, law = example(kind)
-    sets = _sets(s)
-    ints, floats = law.compile(s.model, sets)
-    assert len(ints) <= law_base.N_PARAMS and len(floats) <= law_base.N_PARAMS
-    assert all(isinstance(i, (int, np.integer)) and not isinstance(i, bool) for i in ints), ints
-    assert all(isinstance(f, (int, float, np.floating)) and not isinstance(f, bool) and math.isfinite(f)
-               for f in floats), floats
-    assert ints[0] in ROW_CODES, f"first int must be a kernel row code, got {ints[0]}"
-    assert law.compile(s.model, _sets(s)) == (ints, floats)  # equal inputs, equal outputs
+    params = law.compile(s.model, _sets(s))
+    assert type(params) is type(law).Params
+    slots(type(params))  # int and float fields only, within the slot counts
+    for name in params._fields:
+        v = getattr(params, name)
+        assert isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool), (name, v)
+        assert math.isfinite(v), (name, v)
+    assert law.compile(s.model, _sets(s)) == params  # equal inputs, equal outputs
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_rows_hook_writes_exactly_its_n_rows(kind):
+    # the row count is decided once (n_rows): the hook must fill those rows and touch no other
+    s, law = example(kind)
+    cs = compile_scenario(s)
+    t = next(i for i, x in enumerate(s.laws) if x is law)
+    r0 = 2 + sum(type(x).n_rows for x in s.laws[:t])
+    d = make_data(cs.cm.parent.shape[0], cs.cm.n_joints, cs.par, cs.ipar, cs.sets, cs.winv, cs.qlo, cs.qhi,
+                  cs.vlim, cs.traj_pos, cs.traj_vel, cs.law_i, cs.law_f, cs.qb0, cs.qm0)
+    stages.kinematics(0, cs.cm, d)
+    stages.external_forces(0, cs.cm, d)
+    d.A[:] = np.nan
+    d.b[:] = np.nan
+    law_rows(0, cs.cm, d, t, r0, cs.plugins[0])
+    written = np.isfinite(d.A).all(axis=1) & np.isfinite(d.b)
+    untouched = np.isnan(d.A).all(axis=1) & np.isnan(d.b)
+    mine = np.zeros(len(d.b), bool)
+    mine[r0:r0 + type(law).n_rows] = True
+    assert written[mine].all() and untouched[~mine].all(), (written, untouched)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_at_rest_from_the_first_step(kind):
+    s, _ = example(kind)
+    from aerobalance.trajectories import Hold
+    r = ab.simulate(s.replace(trajectory=Hold(time=0.2), duration=None))
+    assert r.termination == "completed", r.line()
+    assert np.abs(r["roll"]).max() <= AT_REST
 
 
 @pytest.mark.parametrize("kind", KINDS)

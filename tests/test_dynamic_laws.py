@@ -28,7 +28,7 @@ from study_runs import preset_run
 import aerobalance as ab
 from aerobalance import kinematics as kin
 from aerobalance.balancing import DynamicSlider, ReactionWheel
-from aerobalance.balancing.laws import gravity_moment
+from aerobalance.balancing import gravity_moment
 from aerobalance.presets import preset_names
 from aerobalance.scenario import BodySets
 from aerobalance.trajectories import Hold, Trajectory, quintic

@@ -145,9 +145,8 @@ def test_bad_base_and_the_cli_line(tmp_path, capsys):
 # --- the batch kernel and the per-run path --------------------------------------------------------
 
 def test_batch_kernel_matches_single_runs_bit_for_bit():
-    """``kernel.run_batch_k`` (via ``simulate.run_batch``, the workspace scan's path) on runs that
-    differ in battery mass, rail height, roll gain and length (a padded time axis) gives each
-    run's ``run_k`` log exactly."""
+    """``simulate.run_batch`` (the workspace scan's path: runs in parallel threads) on runs that
+    differ in battery mass, rail height, roll gain and length gives each run's log exactly."""
     base = ab.preset("sliding-battery", duration=2.0).to_dict()
     values = [{MASS: 1.5}, {RS: -0.05, KP: 60.0}, {"trajectory.period": 1.5}]
     compiled = []
@@ -279,9 +278,10 @@ def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_pat
 
 
 def test_pool_forks_only_from_a_process_without_threads():
-    """A fresh process forks its pool; once a parallel kernel has started numba's threads it spawns."""
-    code = ("from aerobalance import sweep; print(sweep._start_method()); import numba; "
-            "numba.get_num_threads(); print(sweep._start_method())")
+    """A fresh process forks its pool; while another thread runs it spawns."""
+    code = ("import threading; from aerobalance import sweep; print(sweep._start_method()); "
+            "e = threading.Event(); th = threading.Thread(target=e.wait); th.start(); "
+            "print(sweep._start_method()); e.set(); th.join()")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["fork", "spawn"]
 

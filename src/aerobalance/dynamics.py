@@ -1,4 +1,4 @@
-"""Planar recursive Newton–Euler inverse dynamics on the moving UAV (DESIGN §3.7, study §3.1, §3.3).
+"""Planar recursive Newton–Euler inverse dynamics on the moving UAV (study §3.1, §3.3; docs/equations.md, "Inverse dynamics").
 
 Given the base motion (v_b, a_b), the joints (q, q̇, q̈) and external point forces, the
 forward pass gives every body's angular velocity and acceleration and its CoG acceleration;
@@ -110,7 +110,7 @@ def set_reaction_k(wrench, mask, out):
 
 
 def inverse_dynamics(model: Model, q, qd, qdd, forces=None, bodies=None):
-    """Joint torques and the reaction of a body set on the UAV (DESIGN §3.7).
+    """Joint torques and the reaction of a body set on the UAV (study §3.1; docs/equations.md, "Inverse dynamics").
 
     Parameters
     ----------

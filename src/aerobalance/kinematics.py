@@ -1,4 +1,4 @@
-"""Kinematics and momentum of the planar tree (DESIGN §3.1–3.2).
+"""Kinematics and momentum of the planar tree (study §2.2, eqs 2.2.5–2.2.9; docs/equations.md, "Kinematics and momentum").
 
 Two layers, one implementation: compiled kernels (``*_k``, numba, on the arrays of
 :class:`~aerobalance.model.compiled.CompiledModel`, writing into caller buffers, no
@@ -67,7 +67,7 @@ def body_point_k(cs, p, body, local, out):
 
 @jitted
 def point_jacobian_k(cm, cs, p, body, rx, ry, J, slot):
-    """J[slot] (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (DESIGN §3.1).
+    """J[slot] (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (docs/equations.md, "Kinematics and momentum").
 
     Walks up the body's chain: a revolute joint at p_j gives S(r − p_j), a prismatic one its
     slide axis. ``J`` is 3-D so a body's slot is written in place (no array view per call).
@@ -104,7 +104,7 @@ def cog_jacobians_k(cm, cs, p, c, Jc, Jt):
 
 @jitted
 def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
-    """Momentum matrix of the bodies in ``mask`` about r_B: L_S = Hb v_b + Hm q̇_m (DESIGN §3.1).
+    """Momentum matrix of the bodies in ``mask`` about r_B: L_S = Hb v_b + Hm q̇_m (study eq. 2.2.6).
 
     Hb = [[M, 0, −M d_y], [0, M, M d_x], [−M d_y, M d_x, I_B]] with M, d, I_B of the set;
     Hm columns: Σ m_i ∂c_i/∂q and Σ [I_i ∂θ_i/∂q + m_i (c_i − r_B) × ∂c_i/∂q].
@@ -144,6 +144,25 @@ def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
     Hb[2, 0] = -mdy
     Hb[2, 1] = mdx
     Hb[2, 2] = ib
+    return msum
+
+
+@jitted
+def set_cog_k(cm, mask, c, rb, out):
+    """Mass of the bodies in ``mask`` (kg), returned, and their CoG relative to r_B (world axes,
+    m) into ``out`` (study eq. 2.2.1); ``out`` is left as it is for a massless set."""
+    msum = 0.0
+    sx = 0.0
+    sy = 0.0
+    for i in range(mask.shape[0]):
+        if mask[i] != 0:
+            m = cm.mass[i]
+            msum += m
+            sx += m * (c[i, 0] - rb[0])
+            sy += m * (c[i, 1] - rb[1])
+    if msum > 0:
+        out[0] = sx / msum
+        out[1] = sy / msum
     return msum
 
 
@@ -221,7 +240,7 @@ def body_point(theta, p, body: int, local) -> np.ndarray:
 
 
 def point_jacobian(model: Model, q, body: str, local=(0.0, 0.0)) -> np.ndarray:
-    """Full Jacobian (2 × (3+n)) [J_b | J_m] of a body point: ṙ = J q̇ (DESIGN §3.1)."""
+    """Full Jacobian (2 × (3+n)) [J_b | J_m] of a body point: ṙ = J q̇ (docs/equations.md, "Kinematics and momentum")."""
     cm = compiled(model)
     theta, cs, p, _ = _frames(model, q)
     bi = model.body_index(body)
@@ -275,7 +294,7 @@ def _set_masses(model: Model, bodies: tuple[str, ...] | None):
 
 
 def generalized_jacobian(model: Model, q, L, body: str, local=(0.0, 0.0)):
-    """(J*, p₀) with v_e = J* q̇_m + p₀ at momentum L (DESIGN §3.2, Umetani–Yoshida)."""
+    """(J*, p₀) with v_e = J* q̇_m + p₀ at momentum L (study eqs 2.2.8–2.2.9, Umetani–Yoshida; docs/equations.md, "Generalized Jacobian")."""
     H = momentum_matrix(model, q)
     J = point_jacobian(model, q, body, local)
     Hb_inv = np.linalg.inv(H[:, :3])

@@ -95,6 +95,7 @@ class Stops:
     joint_limits, velocity_limits : stop at the model's joint limits (the workspace scans).
     uav_translation : m of horizontal UAV travel that stops the run (workspace scans: 0.02).
     ee_error : m of end-effector tracking error that stops the run.
+    crash_roll : rad of roll that counts as a crash (69°: far past any balanced flight).
     """
 
     crash_drop: float = 0.5
@@ -103,6 +104,7 @@ class Stops:
     velocity_limits: bool = False
     uav_translation: float | None = None
     ee_error: float | None = None
+    crash_roll: float = 1.2
 
 
 @dataclass(frozen=True)

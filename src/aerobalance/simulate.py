@@ -8,19 +8,23 @@ criterion ends with that named cause and keeps its data up to there.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from . import kernel as K
 from . import kinematics as kin
-from .balancing.base import ROW_EE
-from .balancing.laws import gravity_moment
+from . import layout as L
+from .balancing import gravity_moment, law_code
+from .balancing.base import split_params
+from .balancing.hooks import plugin_tables
+from .balancing.registry import MAX_PLUGINS, plugins
 from .model.compiled import body_mask
 from .model.core import ModelError
 from .results import Result
+from .run_data import law_tables
 from .scenario import Scenario, SetTable
 
 
@@ -29,8 +33,8 @@ class CompiledScenario:
     """Everything the kernel reads, as arrays (see :func:`aerobalance.kernel.run_k`)."""
 
     cm: object
-    tasks_i: np.ndarray
-    tasks_f: np.ndarray
+    law_i: np.ndarray
+    law_f: np.ndarray
     sets: np.ndarray
     ipar: np.ndarray
     par: np.ndarray
@@ -42,10 +46,16 @@ class CompiledScenario:
     traj_vel: np.ndarray
     qb0: np.ndarray
     qm0: np.ndarray
+    plugins: tuple
+
+    def kernel_args(self) -> tuple:
+        """The arguments of :func:`aerobalance.kernel.run_k` before ``out`` (and ``plugins``)."""
+        return (self.cm, self.law_i, self.law_f, self.sets, self.ipar, self.par, self.winv, self.qlo, self.qhi,
+                self.vlim, self.traj_pos, self.traj_vel, self.qb0, self.qm0)
 
 
 def solve_start(scenario: Scenario) -> np.ndarray:
-    """The balanced start q₀ = (0, 0, 0, q_m) (DESIGN §4, §9 D3).
+    """The balanced start q₀ = (0, 0, 0, q_m) (docs/design.md, "The balanced start").
 
     The end-effector at ``start.ee`` from the UAV CoG and every law's start equations, solved
     together (scipy least squares from ``start.guess``); ``start.fixed`` pins joints.
@@ -87,6 +97,8 @@ def solve_start(scenario: Scenario) -> np.ndarray:
             J[:, i] = (residuals(x1) - f0) / (x1[i] - x[i])
         return J
 
+    from scipy.optimize import least_squares  # ≈ 0.5 s to import: only where a start is solved
+
     x0 = q_guess[free]
     # Levenberg–Marquardt needs a square or over-determined system; a redundant start uses trf
     method = "lm" if len(residuals(x0)) >= len(free) else "trf"
@@ -118,21 +130,15 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
         q0 = solve_start(scenario)
     cm = kin.compiled(model)
     sets = SetTable(model, scenario.bodies)
-    rows_i = [[ROW_EE, model.body_index(model.point(scenario.ee_point).body)]]
-    rows_f = [[]]
+    rows = []
     for law in scenario.laws:
-        ints, floats = law.compile(model, sets)
-        rows_i.append(ints)
-        rows_f.append(floats)
+        ints, floats = split_params(law.compile(model, sets))
+        rows.append((law_code(law), type(law).n_rows, ints, floats))
+    law_i, law_f = law_tables(rows)
     report = sets.index("torque")
     ns_set = sets.index("cog") if scenario.solver.nullspace_gain else -1
-    tasks_i = np.zeros((len(rows_i), 6), np.int64)
-    tasks_f = np.zeros((len(rows_f), 6))
-    for t, (ri, rf) in enumerate(zip(rows_i, rows_f)):
-        tasks_i[t, :len(ri)] = ri
-        tasks_f[t, :len(rf)] = rf
-    masks = np.array([body_mask(model, names) for names in sets.keys], np.int64)
-    n_rows = sum(law.n_rows for law in scenario.laws) + 2
+    masks = np.array([body_mask(model, names) for names in sets.keys], np.int64).reshape(-1, model.n_bodies)
+    n_rows = 2 + sum(type(law).n_rows for law in scenario.laws)
     if scenario.solver.method == "exact" and n_rows != model.n_joints:
         raise ModelError(f"solver.method: 'exact' needs as many task rows as joints ({model.n_joints}), "
                          f"got {n_rows}; use 'weighted-min-norm' or 'damped-least-squares'")
@@ -146,42 +152,43 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
     ee0 = kin.point_position(model, q0, point.body, point.position)
     ctrl = scenario.controller
     stops = scenario.stops
-    par = np.zeros(K.N_PAR)
-    par[K.P_DT] = scenario.dt
-    par[[K.P_KPY, K.P_KDY, K.P_KIY]] = ctrl.altitude.kp, ctrl.altitude.kd, ctrl.altitude.ki
-    par[[K.P_KPR, K.P_KDR, K.P_KIR]] = ctrl.roll.kp, ctrl.roll.kd, ctrl.roll.ki
-    par[K.P_FF_MASS] = model.total_mass if ctrl.feedforward else 0.0
-    par[K.P_DAMPING] = scenario.solver.damping
-    par[K.P_NS_GAIN] = scenario.solver.nullspace_gain
-    par[K.P_CRASH] = stops.crash_drop
-    par[K.P_COND] = stops.condition_limit
-    par[K.P_UAV_X] = stops.uav_translation or 0.0
-    par[K.P_EE_ERR] = stops.ee_error or 0.0
-    par[K.P_TRACK_GAIN] = scenario.tracking_gain
-    par[K.P_EE_LX], par[K.P_EE_LY] = point.position
-    # DESIGN §9 D3: preload the roll integrator with the static moment the laws leave
+    par = np.zeros(L.N_PAR)
+    par[L.P_DT] = scenario.dt
+    par[[L.P_KPY, L.P_KDY, L.P_KIY]] = ctrl.altitude.kp, ctrl.altitude.kd, ctrl.altitude.ki
+    par[[L.P_KPR, L.P_KDR, L.P_KIR]] = ctrl.roll.kp, ctrl.roll.kd, ctrl.roll.ki
+    par[L.P_FF_MASS] = model.total_mass if ctrl.feedforward else 0.0
+    par[L.P_DAMPING] = scenario.solver.damping
+    par[L.P_NS_GAIN] = scenario.solver.nullspace_gain
+    par[L.P_CRASH] = stops.crash_drop
+    par[L.P_COND] = stops.condition_limit
+    par[L.P_UAV_X] = stops.uav_translation or 0.0
+    par[L.P_EE_ERR] = stops.ee_error or 0.0
+    par[L.P_TRACK_GAIN] = scenario.tracking_gain
+    par[L.P_EE_LX], par[L.P_EE_LY] = point.position
+    par[L.P_CRASH_ROLL] = stops.crash_roll
+    # docs/design.md: preload the roll integrator with the static moment the laws leave
     left = gravity_moment(model, q0, [b.name for b in model.bodies])
     left -= sum(law.cancelled_static_moment(model, q0, sets) for law in scenario.laws)
-    par[K.P_IPHI0] = left / ctrl.roll.ki if ctrl.roll.ki else 0.0
-    ipar = np.zeros(K.N_IPAR, np.int64)
-    ipar[K.I_NSTEPS] = n_steps
-    ipar[K.I_SOLVER] = K.SOLVER_CODES[scenario.solver.method]
-    ipar[K.I_EE_BODY] = model.body_index(point.body)
-    ipar[K.I_REPORT_SET] = report
-    ipar[K.I_NS_SET] = ns_set
-    ipar[K.I_JOINT_LIMITS] = int(stops.joint_limits)
-    ipar[K.I_VEL_LIMITS] = int(stops.velocity_limits)
-    ipar[K.I_SYMPLECTIC] = int(scenario.scheme == "symplectic")
-    ipar[K.I_DYNAMICS] = int(inverse_dynamics)
+    par[L.P_IPHI0] = left / ctrl.roll.ki if ctrl.roll.ki else 0.0
+    ipar = np.zeros(L.N_IPAR, np.int64)
+    ipar[L.I_NSTEPS] = n_steps
+    ipar[L.I_SOLVER] = L.SOLVER_CODES[scenario.solver.method]
+    ipar[L.I_EE_BODY] = model.body_index(point.body)
+    ipar[L.I_REPORT_SET] = report
+    ipar[L.I_NS_SET] = ns_set
+    ipar[L.I_JOINT_LIMITS] = int(stops.joint_limits)
+    ipar[L.I_VEL_LIMITS] = int(stops.velocity_limits)
+    ipar[L.I_SYMPLECTIC] = int(scenario.scheme == "symplectic")
+    ipar[L.I_DYNAMICS] = int(inverse_dynamics or any(type(law).needs_reaction for law in scenario.laws))
     if scenario.payload is not None:
         pay = scenario.payload
-        ipar[K.I_PAY_ON] = 1
-        ipar[K.I_GRASP_STEP] = int(round(pay.grasp_time / scenario.dt))
-        par[K.P_PAY_MASS] = pay.mass
-        par[K.P_PAY_K] = pay.stiffness
-        # free height: the payload rests in equilibrium at the desired grasp point (DESIGN §3.8)
-        y_grasp = ee0[1] + offset[min(ipar[K.I_GRASP_STEP], n_steps), 1]
-        par[K.P_PAY_YS] = y_grasp + pay.mass * model.gravity / pay.stiffness
+        ipar[L.I_PAY_ON] = 1
+        ipar[L.I_GRASP_STEP] = int(round(pay.grasp_time / scenario.dt))
+        par[L.P_PAY_MASS] = pay.mass
+        par[L.P_PAY_K] = pay.stiffness
+        # free height: the payload rests in equilibrium at the desired grasp point (study §5.1; docs/equations.md, "Payload")
+        y_grasp = ee0[1] + offset[min(ipar[L.I_GRASP_STEP], n_steps), 1]
+        par[L.P_PAY_YS] = y_grasp + pay.mass * model.gravity / pay.stiffness
     weights = np.asarray(scenario.solver.weights or np.ones(model.n_joints), float)
     lo = np.full(model.n_joints, -np.inf)
     hi = np.full(model.n_joints, np.inf)
@@ -191,13 +198,13 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
             lo[i], hi[i] = body.joint.position_limits
         if body.joint.velocity_limit:
             vlim[i] = body.joint.velocity_limit
-    return CompiledScenario(cm, tasks_i, tasks_f, masks, ipar, par, 1.0 / weights, lo, hi, vlim,
-                            ee0 + offset, vel, q0[:3].copy(), q0[3:].copy())
+    return CompiledScenario(cm, law_i, law_f, masks, ipar, par, 1.0 / weights, lo, hi, vlim,
+                            ee0 + offset, vel, q0[:3].copy(), q0[3:].copy(), plugin_tables(plugins(), MAX_PLUGINS))
 
 
 def log_shape(cs: CompiledScenario) -> tuple[int, int]:
     """(rows, columns) of a compiled scenario's kernel log."""
-    return int(cs.ipar[K.I_NSTEPS]) + 1, K.NCOL + 4 * cs.cm.n_joints
+    return int(cs.ipar[L.I_NSTEPS]) + 1, K.NCOL + 4 * cs.cm.n_joints
 
 
 def run_compiled(cs: CompiledScenario, out: np.ndarray | None = None):
@@ -208,41 +215,27 @@ def run_compiled(cs: CompiledScenario, out: np.ndarray | None = None):
     """
     rows, cols = log_shape(cs)
     out = np.zeros((rows, cols)) if out is None else out[:rows * cols].reshape(rows, cols)
-    logged, cause, detail, cond = K.run_k(cs.cm, cs.tasks_i, cs.tasks_f, cs.sets, cs.ipar, cs.par, cs.winv,
-                                          cs.qlo, cs.qhi, cs.vlim, cs.traj_pos, cs.traj_vel, cs.qb0, cs.qm0, out)
+    logged, cause, detail, cond = K.run_k(*cs.kernel_args(), out, cs.plugins)
     return out[:logged], cause, detail, cond
 
 
-def run_batch(compiled: list[CompiledScenario]) -> list[tuple]:
-    """Run compiled scenarios of one array layout in one parallel :func:`kernel.run_batch_k` call.
+def run_batch(compiled: list[CompiledScenario], threads: int | None = None) -> list[tuple]:
+    """Run compiled scenarios in parallel threads (the loop releases the GIL), one per core.
 
-    Returns per run (log, cause code, detail index, condition number), as :func:`run_compiled`
-    does for one run, bit for bit. Runs of different lengths share a padded time axis.
+    Returns per run (log, cause code, detail index, condition number), exactly as
+    :func:`run_compiled` gives it: each run is that very call.
     """
-    from .model.compiled import CompiledModel
+    from concurrent.futures import ThreadPoolExecutor
 
-    def stack(attr):
-        return np.stack([getattr(c, attr) for c in compiled])
-
-    n = len(compiled)
-    steps = max(int(c.ipar[K.I_NSTEPS]) for c in compiled)
-    cm = CompiledModel(*(np.stack([getattr(c.cm, f) for c in compiled]) for f in CompiledModel._fields))
-    pos = np.zeros((n, steps + 1, 2))
-    vel = np.zeros((n, steps + 1, 2))
-    for r, c in enumerate(compiled):
-        pos[r, :len(c.traj_pos)] = c.traj_pos
-        vel[r, :len(c.traj_vel)] = c.traj_vel
-    out = np.zeros((n, steps + 1, K.NCOL + 4 * compiled[0].cm.n_joints))
-    status = np.zeros((n, 4))
-    K.run_batch_k(cm, stack("tasks_i"), stack("tasks_f"), stack("sets"), stack("ipar"), stack("par"),
-                  stack("winv"), stack("qlo"), stack("qhi"), stack("vlim"), pos, vel, stack("qb0"),
-                  stack("qm0"), out, status)
-    return [(out[r, :int(status[r, 0])], int(status[r, 1]), int(status[r, 2]), float(status[r, 3]))
-            for r in range(n)]
+    threads = threads or os.cpu_count() or 1
+    if threads == 1 or len(compiled) == 1:
+        return [run_compiled(c) for c in compiled]
+    with ThreadPoolExecutor(min(threads, len(compiled))) as pool:
+        return list(pool.map(run_compiled, compiled))
 
 
 def simulate(scenario: Scenario) -> Result:
-    """Simulate a scenario with the compiled loop (DESIGN §3.10) and return its :class:`Result`."""
+    """Simulate a scenario with the compiled loop (docs/design.md, "One step") and return its :class:`Result`."""
     q0 = solve_start(scenario)
     cs = compile_scenario(scenario, q0)
     data, cause, detail, cond = run_compiled(cs)

@@ -477,14 +477,12 @@ def _watch_parent() -> None:
 
 
 def _start_method() -> str:
-    """``fork`` where it is safe (POSIX, no numba worker threads and no other thread in this
-    process), so the workers start with every module imported and the compiled code loaded;
-    else ``spawn`` (numba's threading layers are not all safe across fork)."""
+    """``fork`` where it is safe (POSIX, no other thread in this process), so the workers start
+    with every module imported and the compiled code loaded; else ``spawn``. (The compiled loop
+    starts no threads of its own: batches run in plain threads, :func:`simulate.run_batch`.)"""
     import multiprocessing
 
-    from numba.np.ufunc import parallel
-    if ("fork" in multiprocessing.get_all_start_methods() and not parallel._is_initialized
-            and threading.active_count() == 1):
+    if "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1:
         return "fork"
     return "spawn"
 

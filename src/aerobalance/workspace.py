@@ -12,7 +12,7 @@ profile of :class:`aerobalance.trajectories.line.Line` until its first stop crit
 * ``non-finite``, ``crash``: a run that breaks down; ``completed``: no stop within ``max_time``.
 
 The stop point is the end-effector position at the step where the criterion was met. The lines
-of one scan run in one compiled call, parallel over lines (:func:`aerobalance.kernel.run_batch_k`),
+of one scan run in parallel threads, one line per core (:func:`aerobalance.simulate.run_batch`),
 or one after the other (``parallel=False``); both give identical results.
 """
 
@@ -253,9 +253,10 @@ def _run_serial(compiled, progress):
 def _run_parallel(compiled, progress, chunk):
     """All lines in compiled batches (:func:`aerobalance.simulate.run_batch`), parallel over the
     lines of a batch; only each line's last logged row is kept."""
-    import numba
+    import os
+
     from .simulate import run_batch
-    chunk = chunk or 8 * numba.get_num_threads()
+    chunk = chunk or 8 * (os.cpu_count() or 1)
     out = []
     with _bar(len(compiled), progress) as bar:
         for lo in range(0, len(compiled), chunk):

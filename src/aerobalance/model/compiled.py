@@ -1,4 +1,4 @@
-"""A model compiled to flat arrays, the form every compiled algorithm works on (DESIGN §2)."""
+"""A model compiled to flat arrays, the form every compiled algorithm works on (docs/conventions.md)."""
 
 from __future__ import annotations
 

@@ -1,0 +1,58 @@
+"""Generated from aerobalance.balancing.registry.BUILTIN by
+
+    python -m aerobalance.balancing.registry
+
+Do not edit: the compiled dispatch of each law hook by kernel code (the table index)."""
+
+from ..jit import jitted
+from ..layout import LAW_CODE
+from . import static_slider
+from . import static_pendulum
+from . import counterweight_arm
+from . import reaction_wheel
+from . import dynamic_slider
+from . import zero_reaction_torque
+
+N_BUILTIN = 6
+
+
+@jitted
+def law_rows(k, cm, d, t, r, plugin_rows):
+    """Call the ``rows`` hook of law t."""
+    code = d.law_i[t, LAW_CODE]
+    if code == 0:
+        static_slider.rows(k, cm, d, t, r)
+    elif code == 1:
+        static_pendulum.rows(k, cm, d, t, r)
+    elif code == 2:
+        counterweight_arm.rows(k, cm, d, t, r)
+    elif code == 3:
+        reaction_wheel.rows(k, cm, d, t, r)
+    elif code == 4:
+        dynamic_slider.rows(k, cm, d, t, r)
+    elif code == 5:
+        zero_reaction_torque.rows(k, cm, d, t, r)
+    elif code >= N_BUILTIN:
+        plugin_rows[code - N_BUILTIN](k, cm, d, t, r)
+
+
+@jitted
+def law_after_solve(k, cm, d, t, plugin_after_solve):
+    """Call the ``after_solve`` hook of law t."""
+    code = d.law_i[t, LAW_CODE]
+    if code == 5:
+        zero_reaction_torque.after_solve(k, cm, d, t)
+    elif code >= N_BUILTIN:
+        plugin_after_solve[code - N_BUILTIN](k, cm, d, t)
+
+
+@jitted
+def law_after_dynamics(k, cm, d, t, plugin_after_dynamics):
+    """Call the ``after_dynamics`` hook of law t."""
+    code = d.law_i[t, LAW_CODE]
+    if code == 3:
+        reaction_wheel.store_reaction_moment(k, cm, d, t)
+    elif code == 4:
+        dynamic_slider.store_reaction_moment(k, cm, d, t)
+    elif code >= N_BUILTIN:
+        plugin_after_dynamics[code - N_BUILTIN](k, cm, d, t)

@@ -1,0 +1,71 @@
+"""What several laws share: body-set CoGs and moments, the slider's geometry, and the compiled
+rows and hooks that more than one law uses (study §2.2, §3.1, §3.3)."""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import kinematics as kin
+from ..dynamics import set_reaction_k
+from ..jit import jitted
+from ..model.core import field_error
+from .base import slots
+
+
+def cog_offset(model, q, bodies) -> tuple[float, np.ndarray]:
+    """(mass kg, CoG − r_B in world axes m) of a body set (study eq. 2.2.1)."""
+    mass = sum(model.body(b).mass for b in bodies)
+    return mass, kin.system_cog(model, q, bodies) - np.asarray(q[:2])
+
+
+def gravity_moment(model, q, bodies) -> float:
+    """Moment of gravity on a body set about the UAV CoG, N·m (at rest: the set's T)."""
+    mass, d = cog_offset(model, q, bodies)
+    return -d[0] * mass * model.gravity
+
+
+def slider_geometry(body, path) -> tuple[float, float]:
+    """(x₀, r_s) m of a battery slider: its CoG's body-x offset at q = 0 and its height (study §2.2)."""
+    if abs(body.joint.angle) > 1e-12 or body.parent != "uav":
+        raise field_error(f"{path}.joint", "a slider on the UAV along its body x axis (angle 0)", body.name)
+    return body.joint.origin[0] + body.com[0], body.joint.origin[1] + body.com[1]
+
+
+def slider_target(model, q, law_joint: str, bodies) -> float:
+    """Slider coordinate that puts the battery at x_s = −(m_arm/m_c) ⁰r_G,x (study eqs 2.2.2–2.2.3)."""
+    body = model.joint_body(law_joint)
+    x0, r_s = slider_geometry(body, "laws")
+    m_arm, d = cog_offset(model, q, bodies)
+    x_s = -m_arm / body.mass * d[0]
+    phi = q[2]
+    return x_s / math.cos(phi) + r_s * math.tan(phi) - x0
+
+
+@jitted
+def joint_rate_row(d, r, joint, rate):
+    """Row r: the joint's rate equals ``rate`` (a law that commands its joint directly)."""
+    for jj in range(d.A.shape[1]):
+        d.A[r, jj] = 0.0
+    d.A[r, joint] = 1.0
+    d.b[r] = rate
+
+
+class Reacting(NamedTuple):
+    """The first parameters of a law that reads the reaction moment of a body set."""
+
+    joint: int
+    torque_set: int
+
+
+REACTING = slots(Reacting)
+
+
+@jitted
+def store_reaction_moment(k, cm, d, t):
+    """After the inverse dynamics: T_k, the moment of the law's ``torque_set`` on the UAV, into
+    ``law_state[t, 0]``, for the law's row at k + 1 (study §3.1, §3.3)."""
+    set_reaction_k(d.wrench, d.sets[d.law_i[t, REACTING.torque_set]], d.react)
+    d.law_state[t, 0] = d.react[2]

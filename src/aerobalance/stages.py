@@ -1,0 +1,311 @@
+"""The stages of one step of the compiled loop, each one job (docs/design.md, "One step").
+
+Every stage is a compiled function of ``(k, cm, d, …)``: the step index, the compiled model
+(immutable) and the run's :class:`~aerobalance.run_data.Data` (state and buffers). The loop
+(:func:`aerobalance.kernel.run_k`) calls them in this order:
+
+kinematics → external forces → task rows → solve → post-solve → measure → outer controller →
+controller → plant → inverse dynamics → log → stops → integrate.
+
+The stages marked *extension point* are where later physics plugs in without touching a law
+(docs/extending.md): external forces on the bodies (the payload today), the measured state the
+controllers see (exact today), the outer controller (none today), the plant between the
+controller and the UAV (ideal today) and the resolution level (velocity today).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .balancing.dispatch import law_after_dynamics, law_after_solve, law_rows
+from .dynamics import rnea_k, set_reaction_k
+from .jit import jitted
+from .kinematics import (body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k,
+                         set_cog_k)
+from .layout import (COL, COMPLETED, CRASH, EE_ERROR, I_DYNAMICS, I_EE_BODY, I_GRASP_STEP, I_JOINT_LIMITS,
+                     I_NS_SET, I_PAY_ON, I_REPORT_SET, I_SOLVER, I_SYMPLECTIC, I_VEL_LIMITS, JOINT_LIMIT, LAW_ROWS,
+                     NCOL, NONFINITE, P_COND, P_CRASH, P_CRASH_ROLL, P_DAMPING, P_DT, P_EE_ERR, P_EE_LX, P_EE_LY, P_FF_MASS, P_KDR,
+                     P_KDY, P_KIR, P_KIY, P_KPR, P_KPY, P_NS_GAIN, P_PAY_K, P_PAY_MASS, P_PAY_YS, P_TRACK_GAIN,
+                     P_UAV_X, SINGULAR, UAV_TRANSLATION, VELOCITY_LIMIT, S)
+from .linalg import add_row, solve_stack_k
+
+
+@jitted
+def kinematics(k, cm, d):
+    """Frames, CoG Jacobians and the momentum matrix H = [H_b | H_m] at q_k; X = H_b⁻¹H_m and
+    y = H_b⁻¹L of the generalized Jacobian; the EE position and Jacobian (study §2.2, eqs
+    2.2.5–2.2.9; docs/equations.md, "Kinematics and momentum", "Generalized Jacobian").
+
+    Symplectic scheme: the gravity moment of the last interval is taken here, at q_k
+    (docs/equations.md, "Time-stepping scheme").
+    """
+    n = cm.n_joints
+    frames_k(cm, d.qb, d.qm, d.theta, d.cs, d.p, d.c)
+    cog_jacobians_k(cm, d.cs, d.p, d.c, d.Jc, d.Jt)
+    momentum_matrix_k(cm, d.full, d.p[0], d.c, d.Jc, d.Jt, d.Hb, d.Hm)
+    if d.ipar[I_SYMPLECTIC] != 0 and k > 0:
+        d.L[2] -= d.par[P_DT] * cm.gravity * d.Hb[1, 2]
+    inv3_k(d.Hb, d.Hbinv)
+    for i in range(3):
+        for j in range(n):
+            d.X[i, j] = d.Hbinv[i, 0] * d.Hm[0, j] + d.Hbinv[i, 1] * d.Hm[1, j] + d.Hbinv[i, 2] * d.Hm[2, j]
+        d.yv[i] = d.Hbinv[i, 0] * d.L[0] + d.Hbinv[i, 1] * d.L[1] + d.Hbinv[i, 2] * d.L[2]
+    body_point_k(d.cs, d.p, d.ipar[I_EE_BODY], d.par[P_EE_LX:P_EE_LY + 1], d.ee)
+    point_jacobian_k(cm, d.cs, d.p, d.ipar[I_EE_BODY], d.ee[0], d.ee[1], d.Je, 0)
+
+
+@jitted
+def external_forces(k, cm, d):
+    """*Extension point.* External forces at step k: today the payload's force on the EE
+    F = m_l (g⃗ − a_e) + F_con, F_con = (0, max(0, k_s (y_s − y_e))), a_e by backward difference
+    (study eqs 5.1.1–5.1.2, the weight's sign corrected; docs/equations.md, "Payload").
+    Before the grasp the payload rests on its contact spring and exerts nothing."""
+    fx = 0.0
+    fy = 0.0
+    if d.ipar[I_PAY_ON] != 0:
+        g = cm.gravity
+        mp = d.par[P_PAY_MASS]
+        grasp = d.ipar[I_GRASP_STEP]
+        if k >= grasp:
+            ax = 0.0
+            ay = 0.0
+            if k >= grasp + 2:
+                dt = d.par[P_DT]
+                ax = (d.ve_prev[0] - d.ve_prev2[0]) / dt
+                ay = (d.ve_prev[1] - d.ve_prev2[1]) / dt
+            contact = max(0.0, d.par[P_PAY_K] * (d.par[P_PAY_YS] - d.ee[1]))
+            fx = -mp * ax
+            fy = mp * (-g - ay) + contact
+        else:
+            contact = mp * g
+        d.s[S.contact] = contact
+    d.s[S.fx] = fx
+    d.s[S.fy] = fy
+
+
+@jitted
+def task_rows(k, cm, d, plugin_rows):
+    """*Extension point (the resolution level: velocity today).* The task stack A q̇ = b at k:
+    the two EE rows v_e = v_des + K_track (r_des − r_e), then each law's rows in table order,
+    and the secondary velocity q₀ of the null-space objective (study §2.2, eqs 2.2.15–2.2.17,
+    §4.1; docs/equations.md, "Task stack"; the objective after thesis ref. [26])."""
+    n = cm.n_joints
+    kp = d.par[P_TRACK_GAIN]
+    ee, qb = d.ee, d.qb
+    add_row(d.A, d.b, 0, 1.0, 0.0, -(ee[1] - qb[1]), d.Je[0, 0],
+            d.traj_vel[k, 0] + kp * (d.traj_pos[k, 0] - ee[0]), d.X, d.yv)
+    add_row(d.A, d.b, 1, 0.0, 1.0, ee[0] - qb[0], d.Je[0, 1],
+            d.traj_vel[k, 1] + kp * (d.traj_pos[k, 1] - ee[1]), d.X, d.yv)
+    r = 2
+    d.s[S.saturated] = 0.0
+    for t in range(d.law_i.shape[0]):
+        law_rows(k, cm, d, t, r, plugin_rows)
+        r += d.law_i[t, LAW_ROWS]
+    ns = d.ipar[I_NS_SET]
+    gain = d.par[P_NS_GAIN]
+    if ns >= 0 and gain != 0.0:
+        ms = momentum_matrix_k(cm, d.sets[ns], d.p[0], d.c, d.Jc, d.Jt, d.Hbs, d.Hms)
+        set_cog_k(cm, d.sets[ns], d.c, d.p[0], d.cog)
+        for j in range(n):
+            gx = d.Hms[0, j] / ms + d.cog[1] * d.X[2, j]
+            d.q0[j] = -gain * d.cog[0] * gx
+
+
+@jitted
+def solve(k, cm, d):
+    """Solve the stack for q̇_k (exact, weighted minimum norm or damped least squares; study §4.1;
+    docs/equations.md, "Task stack"); returns COMPLETED, or SINGULAR / NONFINITE to stop."""
+    cond = solve_stack_k(d.A, d.b, d.ipar[I_SOLVER], d.par[P_DAMPING], d.winv, d.q0, d.qd, d.B, d.Binv,
+                         d.work, d.tmp)
+    d.s[S.cond] = cond
+    finite = True
+    for j in range(cm.n_joints):
+        if not math.isfinite(d.qd[j]):
+            finite = False
+    if not finite or not math.isfinite(cond):
+        return SINGULAR if not math.isfinite(cond) else NONFINITE
+    if cond > d.par[P_COND]:
+        return SINGULAR
+    return COMPLETED
+
+
+@jitted
+def post_solve(k, cm, d, plugin_after_solve):
+    """The base velocity v_b = y − X q̇ (study eq. 2.2.9), then each law's post-solve update."""
+    for i in range(3):
+        s = d.yv[i]
+        for j in range(cm.n_joints):
+            s -= d.X[i, j] * d.qd[j]
+        d.vb[i] = s
+    d.s[S.k_arm] = 0.0
+    for t in range(d.law_i.shape[0]):
+        law_after_solve(k, cm, d, t, plugin_after_solve)
+
+
+@jitted
+def measure(k, cm, d):
+    """*Extension point.* The state the controllers see: exact today (sensors later)."""
+    for i in range(3):
+        d.qb_meas[i] = d.qb[i]
+        d.vb_meas[i] = d.vb[i]
+
+
+@jitted
+def outer_controller(k, cm, d):
+    """*Extension point.* The roll set-point of an outer loop: none today (the study lets x drift)."""
+    d.s[S.roll_ref] = 0.0
+
+
+@jitted
+def controller(k, cm, d):
+    """Altitude and roll PID from the measured state at k, integrals up to k − 1 (study §1.2.3,
+    eqs 1.2.6–1.2.7, Table 1.2; docs/equations.md, "UAV control"); U1 with the hover feed-forward."""
+    par, qb, vb = d.par, d.qb_meas, d.vb_meas
+    ey = qb[1] - d.s[S.y0]
+    d.s[S.ey] = ey
+    d.s[S.U1_cmd] = par[P_FF_MASS] * cm.gravity - par[P_KPY] * ey - par[P_KDY] * vb[1] - par[P_KIY] * d.s[S.iy]
+    d.s[S.U2_cmd] = (-par[P_KPR] * (qb[2] - d.s[S.roll_ref]) - par[P_KDR] * vb[2]
+                     - par[P_KIR] * d.s[S.iphi])
+
+
+@jitted
+def plant(k, cm, d):
+    """*Extension point.* What reaches the UAV of the commanded U1, U2: all of it today."""
+    d.s[S.U1] = d.s[S.U1_cmd]
+    d.s[S.U2] = d.s[S.U2_cmd]
+
+
+@jitted
+def inverse_dynamics(k, cm, d, plugin_after_dynamics):
+    """Backward-difference accelerations (zero at k = 0), then, where the log or a law needs them,
+    the joint torques and the reaction wrenches on the UAV by recursive Newton–Euler on the moving
+    base (study §3.1, §3.3; docs/equations.md, "Inverse dynamics") and each law's update."""
+    dt = d.par[P_DT]
+    for i in range(3):
+        d.ab[i] = (d.vb[i] - d.vb_prev[i]) / dt if k > 0 else 0.0
+    for j in range(cm.n_joints):
+        d.qdd[j] = (d.qd[j] - d.qd_prev[j]) / dt if k > 0 else 0.0
+    if d.ipar[I_DYNAMICS] == 0:
+        return
+    ee_body = d.ipar[I_EE_BODY]
+    d.fext[ee_body, 0] = d.s[S.fx]
+    d.fext[ee_body, 1] = d.s[S.fy]
+    d.fpt[ee_body, 0] = d.ee[0]
+    d.fpt[ee_body, 1] = d.ee[1]
+    rnea_k(cm, d.cs, d.p, d.c, d.vb, d.ab, d.qd, d.qdd, d.fext, d.fpt, d.tau, d.wrench, d.acc)
+    for t in range(d.law_i.shape[0]):
+        law_after_dynamics(k, cm, d, t, plugin_after_dynamics)
+    set_reaction_k(d.wrench, d.all_but_base, d.react)
+    d.s[S.net] = d.react[2]
+    set_reaction_k(d.wrench, d.sets[d.ipar[I_REPORT_SET]], d.react)
+
+
+@jitted
+def log(k, cm, d, row):
+    """Write state k into its log row (columns: :data:`aerobalance.layout.COLUMNS`, then q, q̇,
+    q̈, τ per joint)."""
+    n = cm.n_joints
+    s = d.s
+    row[COL.t] = k * d.par[P_DT]
+    row[COL.x], row[COL.y], row[COL.roll] = d.qb[0], d.qb[1], d.qb[2]
+    row[COL.vx], row[COL.vy], row[COL.omega] = d.vb[0], d.vb[1], d.vb[2]
+    row[COL.ee_x], row[COL.ee_y] = d.ee[0], d.ee[1]
+    row[COL.ee_x_des], row[COL.ee_y_des] = d.traj_pos[k, 0], d.traj_pos[k, 1]
+    row[COL.U1], row[COL.U2] = s[S.U1], s[S.U2]
+    row[COL.Px], row[COL.Py], row[COL.K] = d.L[0], d.L[1], d.L[2]
+    row[COL.reaction_force_x], row[COL.reaction_force_y] = d.react[0], d.react[1]
+    row[COL.reaction_moment] = d.react[2]
+    row[COL.net_moment] = s[S.net]
+    row[COL.cond] = s[S.cond]
+    row[COL.payload_fx], row[COL.payload_fy], row[COL.contact_force] = s[S.fx], s[S.fy], s[S.contact]
+    row[COL.saturated] = s[S.saturated]
+    row[COL.uav_momentum] = cm.inertia[0] * d.vb[2]
+    row[COL.K_arm] = s[S.k_arm]
+    row[COL.ee_error] = s[S.ee_error]
+    for j in range(n):
+        row[NCOL + j] = d.qm[j]
+        row[NCOL + n + j] = d.qd[j]
+        row[NCOL + 2 * n + j] = d.qdd[j]
+        row[NCOL + 3 * n + j] = d.tau[j]
+
+
+@jitted
+def stops(k, cm, d):
+    """The stop criteria on state k, all thresholds from the scenario (its ``stops`` table):
+    returns (cause, joint index or −1); COMPLETED goes on."""
+    qb, par, n = d.qb, d.par, cm.n_joints
+    if not (math.isfinite(qb[0]) and math.isfinite(qb[1]) and math.isfinite(qb[2])):
+        return NONFINITE, -1
+    if qb[1] - d.s[S.y0] < -par[P_CRASH] or abs(qb[2]) > par[P_CRASH_ROLL]:
+        return CRASH, -1
+    cause = COMPLETED
+    detail = -1
+    if d.ipar[I_JOINT_LIMITS] != 0:
+        for j in range(n):
+            if d.qm[j] < d.qlo[j] or d.qm[j] > d.qhi[j]:
+                cause = JOINT_LIMIT
+                detail = j
+        if cause != COMPLETED:
+            return cause, detail
+    if d.ipar[I_VEL_LIMITS] != 0:
+        for j in range(n):
+            if abs(d.qd[j]) > d.vlim[j]:
+                cause = VELOCITY_LIMIT
+                detail = j
+        if cause != COMPLETED:
+            return cause, detail
+    if par[P_UAV_X] > 0 and abs(qb[0] - d.s[S.x0]) > par[P_UAV_X]:
+        return UAV_TRANSLATION, -1
+    if par[P_EE_ERR] > 0 and d.s[S.ee_error] > par[P_EE_ERR]:
+        return EE_ERROR, -1
+    return COMPLETED, -1
+
+
+@jitted
+def integrate(k, cm, d):
+    """From k to k + 1 (explicit Euler; study §2.2, eqs 2.2.10–2.2.14; docs/equations.md,
+    "Momentum update"): the momentum with U_k, gravity and the external forces at k, the EE
+    velocity kept for the payload's acceleration, the PID integrals, then the positions."""
+    dt, g, s = d.par[P_DT], cm.gravity, d.s
+    cphi, sphi = d.cs[0, 0], d.cs[0, 1]
+    qb, vb, L, ee = d.qb, d.vb, d.L, d.ee
+    U1, U2, fx, fy = s[S.U1], s[S.U2], s[S.fx], s[S.fy]
+    vxp = vb[0] * L[1] - vb[1] * L[0]
+    dxm = ee[0] - qb[0]
+    dym = ee[1] - qb[1]
+    L[0] += dt * (-U1 * sphi + fx)
+    L[1] += dt * (U1 * cphi - d.Hb[0, 0] * g + fy)
+    L[2] += dt * (U2 + dxm * fy - dym * fx - vxp)
+    if d.ipar[I_SYMPLECTIC] == 0:
+        L[2] -= dt * g * d.Hb[1, 2]
+    d.ve_prev2[0], d.ve_prev2[1] = d.ve_prev[0], d.ve_prev[1]
+    d.ve_prev[0] = vb[0] - vb[2] * (ee[1] - qb[1])
+    d.ve_prev[1] = vb[1] + vb[2] * (ee[0] - qb[0])
+    for j in range(cm.n_joints):
+        d.ve_prev[0] += d.Je[0, 0, j] * d.qd[j]
+        d.ve_prev[1] += d.Je[0, 1, j] * d.qd[j]
+    s[S.iy] += dt * s[S.ey]
+    s[S.iphi] += dt * (d.qb_meas[2] - s[S.roll_ref])
+    for i in range(3):
+        qb[i] += dt * vb[i]
+        d.vb_prev[i] = vb[i]
+    for j in range(cm.n_joints):
+        d.qm[j] += dt * d.qd[j]
+        d.qd_prev[j] = d.qd[j]
+
+
+@jitted
+def ee_error(k, d):
+    """|r_e − r_des| at k (m), for the log and the ``ee_error`` stop."""
+    d.s[S.ee_error] = math.hypot(d.ee[0] - d.traj_pos[k, 0], d.ee[1] - d.traj_pos[k, 1])
+
+
+@jitted
+def start_run(d):
+    """What is NaN for the whole run when the inverse dynamics is off (its log columns)."""
+    if d.ipar[I_DYNAMICS] == 0:
+        d.tau[:] = np.nan
+        d.react[:] = np.nan
+        d.s[S.net] = np.nan

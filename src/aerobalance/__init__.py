@@ -5,10 +5,9 @@
 >>> r.summary["max_abs_roll_deg"]  # doctest: +SKIP
 """
 
-__version__ = "0.1.0"
-
-from .presets import preset, preset_names  # noqa: E402
-from .scenario import Scenario, load, loads  # noqa: E402
-from .simulate import simulate  # noqa: E402
+from ._version import __version__
+from .presets import preset, preset_names
+from .scenario import Scenario, load, loads
+from .simulate import simulate
 
 __all__ = ["Scenario", "load", "loads", "preset", "preset_names", "simulate", "__version__"]

@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import __version__
+from ._version import __version__
 from .assumptions import ASSUMPTIONS
 from .claims import CLAIMS, NOT_APPLICABLE, NOT_REPRODUCED, REPRODUCED, StudyRuns
 

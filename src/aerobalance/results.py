@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from ._version import __version__
 from .model import model_description
 
 FORMATS = ("csv", "npz", "mat")

@@ -18,15 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import Trajectory, register
 from ..model.core import field_error
+from .base import Trajectory
 
 SLOW = dict(speed=0.10, accel_time=2.0)  # ASSUMPTION, DESIGN §4
 FAST = dict(speed=0.20, accel_time=1.0)  # ASSUMPTION, DESIGN §4: twice the speed in half the time
 PROFILES = {"slow": SLOW, "fast": FAST}
 
 
-@register
 @dataclass(frozen=True)
 class Line(Trajectory):
     """A straight line from rest along ``direction_deg`` (study §3.4).

@@ -2,7 +2,7 @@
 
 One straight segment: approach the payload, stop, grasp, then retreat back along the same line,
 very slowly until the payload has left its contact spring and faster afterwards, ending at rest.
-Registered as ``type = "picking"``.
+TOML ``type = "picking"``.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.core import field_error
-from . import Trajectory, quintic, register
+from .base import Trajectory, quintic
 
 # the rise m_l g / k_s (m) that unloads the contact spring for the default payload
 # (0.5 kg, 1000 N/m, g = 9.81 m/s²; study §5.2)
@@ -29,7 +29,6 @@ def _hermite5(h, start, end):
     return np.linalg.solve(m, np.concatenate([start, end]))
 
 
-@register
 @dataclass(frozen=True)
 class Picking(Trajectory):
     """Approach, grasp and lift along one line (study §5.2; its numbers, DESIGN §4).

@@ -21,7 +21,6 @@ from study_runs import RatioTable, preset_run
 import aerobalance as ab
 from aerobalance import kinematics as kin
 from aerobalance.balancing import CounterweightArm
-from aerobalance.presets import GUESS_2R
 from aerobalance.scenario import Start
 
 DURATIONS = (19.0, 10.0)
@@ -29,6 +28,7 @@ STATIC = ("sliding-battery", "pendulum", "dual-arm-x", "dual-arm-xy")
 CHAPTERS_2_3 = ("initial-2r",) + STATIC + ("reaction-wheel", "arm-on-slider", "dynamic-sliding-battery")
 R_S = (0.06, 0.03, 0.01, 0.0, -0.01, -0.03, -0.06)  # the study's r_s sweep, m (thesis §2.2)
 ROUND_OFF_DEG = 1e-12
+GUESS_2R = ab.preset("initial-2r").start.guess  # the 2R presets' elbow-up start
 
 TABLE = RatioTable(width=50)
 record = TABLE.record

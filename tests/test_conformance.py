@@ -42,7 +42,7 @@ def example(kind: str):
             if law.kind == kind:
                 return s.replace(duration=SHORT), law
     pytest.fail(f"balancing law '{kind}' is registered but no preset uses it: add a preset "
-                "(aerobalance/presets.py) so the conformance suite can run it")
+                "(a file in src/aerobalance/presets/) so the conformance suite can run it")
 
 
 def _sets(s):

@@ -300,8 +300,8 @@ def test_singular_ends_the_run_with_its_condition_number():
     condition estimate 3.2e6 > the limit). Rows up to the last solvable step are kept; the step
     whose matrix was singular is not logged."""
     from aerobalance.balancing import ZeroReactionTorque
-    from aerobalance.presets import GUESS_3R
-    s = ab.preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), start=ab.scenario.Start(guess=GUESS_3R))
+    guess = ab.preset("initial-3r-dls").start.guess  # the square 3R start
+    s = ab.preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), start=ab.scenario.Start(guess=guess))
     r = ab.simulate(s)
     assert r.termination == "singular"
     assert r.t[-1] < 5.0

@@ -254,7 +254,7 @@ def test_R27_dynamic_battery_rolls_less_than_static_and_vibrates_after_the_grasp
     r_max = dynamic["roll"].max() / static["roll"].max()
     r_min = dynamic["roll"].min() / static["roll"].min()
     print(f"\nR27 dynamic/static: max roll ratio {r_max:.3g} (study ≈ 0.5), min roll ratio {r_min:.3g} (study ≈ 1)")
-    # the pick presets' static battery balances the load too (payload.py); balancing the arm links
+    # the pick presets' static battery balances the load too (presets/pick/*.toml); balancing the arm links
     # only gave ≈ 0.04 for both, the payload's whole moment reaching the UAV (docs/payload.md)
     assert r_max < 0.85  # measured 0.74: lower, not quite halved
     assert 0.7 < r_min < 1.6  # measured 1.36: about the same

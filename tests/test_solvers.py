@@ -150,9 +150,9 @@ def test_the_old_initial_3r_no_longer_completes_with_garbage(duration):
     never reached the old 1e6 limit. With the 1e4 default it ends `singular` before the EE
     error reaches 1 mm (measured: 19 s at 3.31 s, 10 s at 1.73 s)."""
     from aerobalance.balancing import ZeroReactionTorque
-    from aerobalance.presets import GUESS_3R
+    square = ab.preset("initial-3r-dls").start.guess
     r = ab.simulate(ab.preset("initial-3r", duration=duration, laws=(ZeroReactionTorque(),),
-                              start=Start(guess=GUESS_3R)))
+                              start=Start(guess=square)))
     assert r.termination == "singular"
     assert r.summary["condition_at_stop"] > 1e4
     assert r.summary["ee_max_error"] < 1e-3

@@ -9,34 +9,25 @@ with the weight's sign corrected), a_e the end-effector acceleration by backward
 and y_s = y_grasp + m_l g / k_s so that the payload rests in equilibrium at the grasp point.
 F enters the momentum update and the zero-reaction-torque target as an external force.
 
-This module registers one picking preset per configuration the study compares in §5.3 (and
-``initial-2r``, which the study reports unstable): the base preset with the
+The ``pick/<configuration>`` presets are files like every preset
+(:mod:`aerobalance.presets`): the configuration with the ``picking`` overlay laid over it (the
 :class:`~aerobalance.trajectories.picking.Picking` trajectory, the default payload and an
-end-effector error stop; static batteries also balance the held load. :mod:`aerobalance.presets`
-imports it at its end.
+end-effector error stop); static batteries also balance the held load. One per configuration
+the study compares in §5.3, and ``initial-2r``, which the study reports unstable.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
-from . import presets
-from .balancing import StaticSlider
 from .model.core import field_error
-from .scenario import Payload, Stops
-from .trajectories.picking import Picking
+from .presets import preset, preset_names
 
-# the configurations of study §5.3, in its order (Fig. 5.3 b, d, f, h, j, l), then initial-2r
-PICK_CONFIGS = ("sliding-battery", "dynamic-sliding-battery", "initial-3r", "arm-on-slider",
-                "sliding-battery-3r", "arm-on-slider-3r", "initial-2r")
 PREFIX = "pick/"
-# m: a picking run whose end-effector leaves its path by this much has failed (the redundant
-# arms can drift into a singular configuration and spin the joints without the condition
-# estimate tripping); tracking errors of runs that work are below 0.1 mm
-EE_ERROR_STOP = 0.01
+# the configurations of study §5.3, in its order (Fig. 5.3 b, d, f, h, j, l), then initial-2r
+PICK_CONFIGS = tuple(n.removeprefix(PREFIX) for n in preset_names() if n.startswith(PREFIX))
 
 
 def pick_name(config: str) -> str:
@@ -44,35 +35,13 @@ def pick_name(config: str) -> str:
     return config if config.startswith(PREFIX) else PREFIX + config
 
 
-def _builder(base: str):
-    build = presets.PRESETS[base][2]
-
-    def pick():
-        fields = build()
-        stops = replace(fields.get("stops", Stops()), ee_error=EE_ERROR_STOP)
-        # the static battery balances the held load too (study §5.3: it must "compensate the
-        # increasing mass of the end-effector + load"); without it the payload's whole moment
-        # reaches the UAV and R27 comes out 23× instead of about 2×
-        laws = tuple(replace(law, payload=True) if isinstance(law, StaticSlider) else law
-                     for law in fields.get("laws", ()))
-        return dict(fields, laws=laws, trajectory=Picking(), payload=Payload(), stops=stops)
-    return pick
-
-
-for _base in PICK_CONFIGS:
-    _section, _description, _ = presets.PRESETS[_base]
-    presets.PRESETS[pick_name(_base)] = (
-        "5", f"load picking (0.5 kg, grasp at 8.5 s, 20 s) with {_base} (§{_section}): {_description}",
-        _builder(_base))
-
-
 def run_picks(configs=PICK_CONFIGS):
     """Simulate the picking preset of each configuration; returns the Results in order."""
     from .simulate import simulate
     for c in configs:
-        if pick_name(c) not in presets.PRESETS:
+        if pick_name(c) not in preset_names():
             raise field_error("config", f"one of {', '.join(PICK_CONFIGS)}", c)
-    return [simulate(presets.preset(pick_name(c))) for c in configs]
+    return [simulate(preset(pick_name(c))) for c in configs]
 
 
 def pick_table(results, reference="sliding-battery"):

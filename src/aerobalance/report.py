@@ -257,11 +257,11 @@ _FIGURES_ON_PAGE = ("uam", "roll", "translation", "joints", "joint_velocities", 
 def configuration_pages(docs_dir, names=None) -> list[Path]:
     """One documentation page per preset (model, laws, metrics, figures): docs/configurations/."""
     from .model import model_description
-    from .presets import PRESETS, preset
+    from .presets import preset, preset_names
     from .simulate import simulate
     docs = Path(docs_dir)
     pages = []
-    for name in names or [n for n in PRESETS if not n.startswith("pick/")]:
+    for name in names or [n for n in preset_names() if not n.startswith("pick/")]:
         scenario = preset(name)
         slug = name.replace("/", "-")
         fig_dir = docs / "figures" / slug

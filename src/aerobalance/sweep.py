@@ -232,18 +232,18 @@ def _expand(field: str, d: dict, current) -> tuple:
 
 
 def _base_scenario(base, duration, root: Path):
-    from .presets import PRESETS, preset
+    from .presets import preset, preset_names
     from .scenario import load
     if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float))
                                  or duration <= 0):
         raise field_error("duration", "> 0 s", duration)
     if not isinstance(base, str) or not base:
-        raise field_error("base", f"a preset ({', '.join(PRESETS)}) or a scenario .toml path", base)
-    if base in PRESETS:
+        raise field_error("base", f"a preset ({', '.join(preset_names())}) or a scenario .toml path", base)
+    if base in preset_names():
         return preset(base, duration=float(duration or 19.0))
     path = Path(base) if Path(base).is_absolute() else root / base
     if not path.exists():
-        raise field_error("base", f"a preset ({', '.join(PRESETS)}) or an existing scenario file", base)
+        raise field_error("base", f"a preset ({', '.join(preset_names())}) or an existing scenario file", base)
     scenario = load(path)
     return scenario.replace(duration=float(duration)) if duration else scenario
 

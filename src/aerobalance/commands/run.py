@@ -34,7 +34,8 @@ def run(args) -> int:
 
 
 def list_presets(args) -> int:
-    from ..presets import PRESETS
-    for name, (section, description, _) in PRESETS.items():
+    from ..presets import preset_info, preset_names
+    for name in preset_names():
+        section, description = preset_info(name)
         print(f"{name:30s} §{section:4s} {description}")
     return 0

@@ -49,12 +49,12 @@ def add(sub):
 
 
 def _scenarios(args):
-    from ..presets import PRESETS
+    from ..presets import preset_names
     if args.all == bool(args.scenario):
         raise ValueError("scenario: give one PRESET|FILE.toml, or --all")
-    names = list(PRESETS) if args.all else [args.scenario]
+    names = preset_names() if args.all else [args.scenario]
     # presets run the 10 s figure-eight unless told otherwise; a file keeps its own length
-    return [scenario_arg(n, args.duration or (DURATION if n in PRESETS else None)) for n in names]
+    return [scenario_arg(n, args.duration or (DURATION if n in preset_names() else None)) for n in names]
 
 
 def _file_name(name: str) -> str:

@@ -3,14 +3,12 @@
 The study compares its mechanisms by the peak roll and the UAV's horizontal drift over the
 same figure-eight (study §2.2–3.3; claims R1–R13 in reference/parameters-and-corrections.md
 §6 are such ratios). :func:`compare` runs the scenarios and returns one row per run;
-:func:`markdown` and :func:`write_table` lay rows out for the terminal and for files.
+:data:`COLUMNS` lays the rows out (:mod:`aerobalance.tables`).
 """
 
 from __future__ import annotations
 
-import csv
 import math
-from pathlib import Path
 
 from .simulate import simulate
 
@@ -90,31 +88,3 @@ def compare(scenarios, baseline):
         row["roll_ratio"] = ratio(base["max_roll_deg"], row["max_roll_deg"])
         row["dx_ratio"] = ratio(base["max_dx_mm"], row["max_dx_mm"])
     return rows, results
-
-
-def _cell(row, key, fmt) -> str:
-    value = row.get(key, "")
-    if isinstance(value, float) and math.isnan(value):
-        return "—"
-    return fmt.format(value)
-
-
-def markdown(rows, columns=COLUMNS) -> str:
-    """A Markdown table (also readable on a terminal)."""
-    lines = ["| " + " | ".join(h for _, h, _ in columns) + " |",
-             "|" + "|".join("---" for _ in columns) + "|"]
-    lines += ["| " + " | ".join(_cell(r, k, f) for k, _, f in columns) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
-
-
-def write_table(rows, out_dir, stem: str, columns=COLUMNS, preamble: str = "") -> list[Path]:
-    """Write ``<stem>.csv`` (full precision, keys as headers) and ``<stem>.md`` into ``out_dir``."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    keys = [k for k, _, _ in columns]
-    with open(out / f"{stem}.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-    (out / f"{stem}.md").write_text(preamble + markdown(rows, columns))
-    return [out / f"{stem}.csv", out / f"{stem}.md"]

@@ -17,6 +17,8 @@ from pathlib import Path
 from ._version import __version__
 from .assumptions import ASSUMPTIONS
 from .claims import CLAIMS, NOT_APPLICABLE, NOT_REPRODUCED, REPRODUCED, StudyRuns
+from .tables import markdown
+from .tables import text as shown
 
 
 @dataclass
@@ -40,12 +42,6 @@ CHAPTERS = (
     ("Chapter 4 — redundant arms", ("initial-3r", "initial-3r-dls", "sliding-battery-3r", "arm-on-slider-3r")),
 )
 PERIODS = (19.0, 10.0)
-
-
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return str(v)
 
 
 def metrics_table(runs: StudyRuns, names, periods) -> Table:
@@ -223,7 +219,7 @@ def render_html(title: str, sections: list[Section], path: Path) -> None:
                 cells = []
                 for v in row:
                     cls = f" class='{v.replace(' ', '-')}'" if v in (REPRODUCED, NOT_REPRODUCED, NOT_APPLICABLE) else ""
-                    cells.append(f"<td{cls}>{html.escape(_fmt(v))}</td>")
+                    cells.append(f"<td{cls}>{html.escape(shown(v))}</td>")
                 parts.append("<tr>" + "".join(cells) + "</tr>")
             parts.append("</table>")
         for src, caption in s.figures:
@@ -234,10 +230,9 @@ def render_html(title: str, sections: list[Section], path: Path) -> None:
 
 
 def markdown_table(table: Table) -> list[str]:
-    """A Markdown table (pipes inside cells escaped)."""
-    def cells(values):
-        return "| " + " | ".join(_fmt(v).replace("|", "\\|") for v in values) + " |"
-    return [cells(table.header), "|" + "---|" * len(table.header)] + [cells(row) for row in table.rows] + [""]
+    """The table's Markdown lines (:func:`aerobalance.tables.markdown`)."""
+    columns = [(i, h, None) for i, h in enumerate(table.header)]
+    return markdown([dict(enumerate(row)) for row in table.rows], columns).splitlines() + [""]
 
 
 def render_markdown(title: str, sections: list[Section], path: Path) -> None:

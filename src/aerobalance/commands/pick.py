@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-import math
 from pathlib import Path
 
 
@@ -17,30 +15,11 @@ def add(sub):
     p.set_defaults(func=pick)
 
 
-def _cell(v) -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, float):
-        return "inf" if math.isinf(v) else f"{v:.4g}"
-    return str(v)
-
-
-def write_table(rows, out: Path) -> None:
-    """pick.csv (full precision) and pick.md (4 significant digits)."""
-    names = list(rows[0])
-    with open(out / "pick.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, names)
-        w.writeheader()
-        w.writerows(rows)
-    lines = ["| " + " | ".join(names) + " |", "|" + "---|" * len(names)]
-    lines += ["| " + " | ".join(_cell(r[k]) for k in names) + " |" for r in rows]
-    (out / "pick.md").write_text("\n".join(lines) + "\n")
-
-
 def pick(args) -> int:
     from .. import plotting
     from ..payload import PICK_CONFIGS, pick_table, run_picks
     from ..plotting.payload import save_pick_figures
+    from ..tables import write_table
     out = Path(args.out)
     results = run_picks(args.configs or PICK_CONFIGS)
     for r in results:
@@ -50,7 +29,7 @@ def pick(args) -> int:
             r.plot(run_dir)
         print(r.line())
     rows = pick_table(results)
-    write_table(rows, out)
+    write_table(rows, out, "pick")
     for path in save_pick_figures(results, out):
         print(f"wrote {path}")
     print((out / "pick.md").read_text(), end="")

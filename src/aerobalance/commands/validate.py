@@ -62,7 +62,7 @@ def _file_name(name: str) -> str:
 
 
 def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None:
-    from ..compare import markdown, write_table
+    from ..tables import markdown, write_table
     write_table(rows, out, stem, columns, preamble)
     clean = [{k: v for k, v in r.items() if not isinstance(v, (list, tuple))} for r in rows]
     (out / f"{stem}.json").write_text(json.dumps(clean, indent=2, default=float) + "\n")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import time
 from pathlib import Path
 
@@ -31,6 +30,7 @@ def add(sub):
 def run(args) -> int:
     from ..model.core import field_error
     from ..plotting.workspace import workspace_figure
+    from ..tables import write_csv
     from ..workspace import EE_ERROR, MAX_TIME, scan, workspace_stops
     if args.speed not in SPEEDS:
         raise field_error("--speed", "one of slow, fast, both", args.speed)
@@ -50,10 +50,7 @@ def run(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = [row for s in scans for row in s.rows()]
-    with open(out / "workspace.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(rows, out / "workspace.csv")
     (out / "workspace.md").write_text(areas_markdown(scans))
     workspace_figure(scans, out / "workspace.png")
     for s in scans:
@@ -73,18 +70,23 @@ def _criteria(s) -> str:
             f"{s.profile.time:g} s")
 
 
+AREA_COLUMNS = (
+    ("scenario", "scenario", None), ("speed", "speed", None), ("lines", "lines", None),
+    ("area", "area (m²)", "{:.4f}"), ("upper", "upper (m²)", "{:.4f}"), ("lower", "lower (m²)", "{:.4f}"),
+    ("causes", "stop causes", None),
+)
+
+
 def areas_markdown(scans) -> str:
     """The areas table (Markdown): whole outline, its upper and lower halves, stop causes."""
+    from ..tables import markdown
     criteria = list(dict.fromkeys(_criteria(s) for s in scans))
     lines = ["# Workspace scans (study §3.4)", "",
              "Upper and lower: the parts of the outline swept by the directions 0–180° and 180–360°."]
     if len(criteria) == 1:
         lines += ["", f"Stops: {criteria[0]}."]
-    lines += ["", "| scenario | speed | lines | area (m²) | upper (m²) | lower (m²) | stop causes |"
-              + (" stops |" if len(criteria) > 1 else ""),
-              "|---|---|---|---|---|---|---|" + ("---|" if len(criteria) > 1 else "")]
-    for s in scans:
-        causes = ", ".join(f"{k} ×{v}" for k, v in s.counts().items())
-        lines.append(f"| {s.scenario} | {s.speed} | {len(s.lines)} | {s.area:.4f} | {s.sector_area(0, 180):.4f} | "
-                     f"{s.sector_area(180, 360):.4f} | {causes} |" + (f" {_criteria(s)} |" if len(criteria) > 1 else ""))
-    return "\n".join(lines) + "\n"
+    columns = AREA_COLUMNS + ((("stops", "stops", None),) if len(criteria) > 1 else ())
+    rows = [{"scenario": s.scenario, "speed": s.speed, "lines": len(s.lines), "area": s.area,
+             "upper": s.sector_area(0, 180), "lower": s.sector_area(180, 360),
+             "causes": ", ".join(f"{k} ×{v}" for k, v in s.counts().items()), "stops": _criteria(s)} for s in scans]
+    return "\n".join(lines) + "\n\n" + markdown(rows, columns)

@@ -6,19 +6,21 @@ import time
 
 import numpy as np
 
-from .simulate import compile_scenario, run_compiled
+from .simulate import Runner
 
 
 def time_scenario(scenario, repeat: int = 5) -> dict:
-    """First-call time (compile or cache load included) and the best warm µs per step."""
-    cs = compile_scenario(scenario)
+    """First-call time (compile or cache load included) and the best warm µs per step of the
+    runner's kernel stage."""
+    runner = Runner()
+    _, cs = runner.compile(scenario)
     t0 = time.perf_counter()
-    data, cause, _, _ = run_compiled(cs)
+    data, cause, _, _ = runner.run(cs)
     first = time.perf_counter() - t0
     best = np.inf
     for _ in range(repeat):
         t0 = time.perf_counter()
-        run_compiled(cs)
+        runner.run(cs)
         best = min(best, time.perf_counter() - t0)
     steps = len(data)
     return {"steps": steps, "first_call_s": first, "us_per_step": best / max(steps, 1) * 1e6,
@@ -66,7 +68,6 @@ def sweep_stages(spec, n: int = 40) -> dict:
     the balanced start solved afresh), in this process over the first ``n`` runs, and the
     kernel's µs per step."""
     from .sweep import RunPath, clear_start_cache
-    path = RunPath(spec.metrics)
     clock: dict[str, float] = {}
     last = [time.process_time()]
 
@@ -75,12 +76,14 @@ def sweep_stages(spec, n: int = 40) -> dict:
         clock[stage] = clock.get(stage, 0.0) + now - last[0]
         last[0] = now
 
+    path = RunPath(spec.metrics, lap)
+
     runs = spec.runs()[:n]
     clear_start_cache()
     steps = 0
     for run in runs:
         last[0] = time.process_time()
-        steps += path.summary(spec.base_dict, run.values, lap)["steps"]
+        steps += path.summary(spec.base_dict, run.values)["steps"]
     out = {stage: 1e3 * seconds / len(runs) for stage, seconds in clock.items()}
     out["kernel_us_per_step"] = 1e6 * clock["kernel"] / steps
     return out

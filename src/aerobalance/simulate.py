@@ -241,9 +241,100 @@ def run_batch(compiled: list[CompiledScenario]) -> list[tuple]:
             for r in range(n)]
 
 
+# --- the one runner: compile -> run -> summarize, for one run or a batch --------------------------
+
+
+def _no_lap(stage: str) -> None:
+    pass
+
+
+class Runner:
+    """The one path from a scenario to its results: balanced start → compile → kernel → summary.
+
+    :func:`simulate`, the sweeps (:class:`aerobalance.sweep.RunPath`), the workspace scans, the
+    benchmark and the report all run through it, so a run gives the same numbers whichever way it
+    was asked for.
+
+    Parameters
+    ----------
+    inverse_dynamics : bool
+        Compute joint torques and reaction wrenches (without: their log columns are NaN and
+        their metrics None; the state does not depend on them).
+    start : callable, optional
+        ``start(scenario) -> q0``; default :func:`solve_start` (a sweep passes a cached one).
+    lap : callable, optional
+        Called with the stage's name after each stage (``start``, ``compile``, ``kernel``,
+        ``summary``): the benchmark times the stages there.
+    """
+
+    def __init__(self, inverse_dynamics: bool = True, start=None, lap=None):
+        self.inverse_dynamics = inverse_dynamics
+        self.start = start or solve_start
+        self.lap = lap or _no_lap
+        self._log = np.empty(0)
+
+    def compile(self, scenario: Scenario, q0: np.ndarray | None = None) -> tuple[np.ndarray, CompiledScenario]:
+        """(q0, compiled scenario): the balanced start (unless given) and the kernel's arrays."""
+        if q0 is None:
+            q0 = self.start(scenario)
+        self.lap("start")
+        cs = compile_scenario(scenario, q0, inverse_dynamics=self.inverse_dynamics)
+        self.lap("compile")
+        return q0, cs
+
+    def run(self, cs: CompiledScenario, out: np.ndarray | None = None):
+        """The kernel on one compiled scenario: (log, cause code, detail, cond), as :func:`run_compiled`."""
+        run = run_compiled(cs, out)
+        self.lap("kernel")
+        return run
+
+    def summarize(self, scenario: Scenario, q0, run) -> Result:
+        """The :class:`Result` of a kernel run (its columns are views into the run's log)."""
+        data, cause, detail, cond = run
+        result = Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond, self.inverse_dynamics)
+        self.lap("summary")
+        return result
+
+    def result(self, scenario: Scenario, q0: np.ndarray | None = None) -> Result:
+        """One run, with a log of its own."""
+        q0, cs = self.compile(scenario, q0)
+        return self.summarize(scenario, q0, self.run(cs))
+
+    def summary(self, scenario: Scenario, q0: np.ndarray | None = None) -> dict:
+        """One run's summary only: its log is a buffer this runner reuses for every such run."""
+        q0, cs = self.compile(scenario, q0)
+        size = int(np.prod(log_shape(cs)))
+        if self._log.size < size:
+            self._log = np.empty(size)
+        return self.summarize(scenario, q0, self.run(cs, self._log)).summary
+
+    def runs(self, compiled: list[CompiledScenario], parallel: bool = False, chunk: int = 0,
+             progress: bool | None = False, keep=None) -> list:
+        """Run many compiled scenarios: one after the other, or ``chunk`` at a time in one parallel
+        call (:func:`run_batch`; 0: 8 per numba thread); the same numbers either way.
+
+        ``keep(run)`` reduces each (log, cause, detail, cond) before the next batch reuses the
+        memory (a workspace scan keeps the last row); ``progress`` shows a bar (None: on a terminal).
+        """
+        from tqdm import tqdm
+        keep = keep or (lambda run: run)
+        if parallel:
+            import numba
+            chunk = chunk or 8 * numba.get_num_threads()
+        else:
+            chunk = 1
+        out = []
+        with tqdm(total=len(compiled), unit="run", leave=False,
+                  disable=None if progress is None else not progress) as bar:
+            for lo in range(0, len(compiled), chunk):
+                group = compiled[lo:lo + chunk]
+                done = run_batch(group) if parallel else [run_compiled(cs) for cs in group]
+                out += [keep(run) for run in done]
+                self.lap("kernel")
+                bar.update(len(group))
+        return out
+
+
 def simulate(scenario: Scenario) -> Result:
     """Simulate a scenario with the compiled loop (DESIGN §3.10) and return its :class:`Result`."""
-    q0 = solve_start(scenario)
-    cs = compile_scenario(scenario, q0)
-    data, cause, detail, cond = run_compiled(cs)
-    return Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond)
+    return Runner().result(scenario)

@@ -21,14 +21,13 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field, replace
-from functools import partial
 
 import numpy as np
 
 from . import kernel as K
 from .model.core import Model, field_error
 from .scenario import Scenario, Stops
-from .simulate import compile_scenario, run_compiled, solve_start
+from .simulate import Runner, compile_scenario, solve_start
 from .trajectories.line import PROFILES, Line
 
 UAV_TRANSLATION = 0.02  # m, study §3.4
@@ -191,7 +190,11 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
     base = scenario.replace(stops=stops or workspace_stops(scenario), duration=None, trajectory=profile)
     q0 = solve_start(base)
     angles = [360.0 * i / directions for i in range(directions)]
-    run = partial(_run_parallel, progress=progress, chunk=chunk) if parallel else partial(_run_serial, progress=progress)
+    runner = Runner()
+
+    def run(compiled):
+        return runner.runs(compiled, parallel=parallel, chunk=chunk, progress=progress, keep=_last_row)
+
     # a line's steps do not depend on its length, so a line stopped within the horizon is the
     # same line as in a run to max_time; the horizon keeps the sampled paths and logs short
     first = base.replace(trajectory=replace(profile, time=min(HORIZON, profile.time)))
@@ -235,35 +238,10 @@ def compile_lines(base: Scenario, angles, q0) -> list:
     return out
 
 
-def _bar(total, progress):
-    from tqdm import tqdm
-    return tqdm(total=total, unit="line", disable=None if progress is None else not progress, leave=False)
-
-
-def _run_serial(compiled, progress):
-    out = []
-    with _bar(len(compiled), progress) as bar:
-        for cs in compiled:
-            data, cause, detail, cond = run_compiled(cs)
-            out.append((data[-1] if len(data) else None, cause, detail, cond))
-            bar.update()
-    return out
-
-
-def _run_parallel(compiled, progress, chunk):
-    """All lines in compiled batches (:func:`aerobalance.simulate.run_batch`), parallel over the
-    lines of a batch; only each line's last logged row is kept."""
-    import numba
-    from .simulate import run_batch
-    chunk = chunk or 8 * numba.get_num_threads()
-    out = []
-    with _bar(len(compiled), progress) as bar:
-        for lo in range(0, len(compiled), chunk):
-            group = compiled[lo:lo + chunk]
-            out += [(data[-1].copy() if len(data) else None, cause, detail, cond)
-                    for data, cause, detail, cond in run_batch(group)]
-            bar.update(len(group))
-    return out
+def _last_row(run):
+    """A line's stop: its last logged row (None if it stopped before its first step)."""
+    data, cause, detail, cond = run
+    return (data[-1].copy() if len(data) else None, cause, detail, cond)
 
 
 __all__ = ["scan", "Scan", "LineStop", "polygon_area", "workspace_stops", "UAV_TRANSLATION", "EE_ERROR",

@@ -22,6 +22,7 @@ import aerobalance as ab
 from aerobalance import kinematics as kin
 from aerobalance.balancing import CounterweightArm
 from aerobalance.scenario import Start
+from aerobalance.studies import rs_study
 
 DURATIONS = (19.0, 10.0)
 STATIC = ("sliding-battery", "pendulum", "dual-arm-x", "dual-arm-xy")
@@ -96,8 +97,11 @@ def test_r3_sliding_battery_keeps_the_uav_at_its_initial_x(duration):
 
 @pytest.mark.parametrize("duration", DURATIONS)
 def test_r4_roll_falls_monotonically_as_the_battery_moves_down(duration):
-    rolls = [roll("sliding-battery", duration, f"r_s={r_s}", model=with_battery_height("sliding-battery", r_s))
-             for r_s in R_S]
+    """The r_s study as shipped (the sweep spec rs_study, aerobalance.studies.rs_study)."""
+    rows = rs_study(duration=duration)
+    assert [r["r_s_m"] for r in rows] == list(R_S)
+    assert all(r["termination"] == "completed" for r in rows)
+    rolls = [r["max_roll_deg"] for r in rows]
     record("R4", duration, "roll(r_s=+0.06) / roll(r_s=-0.06)", rolls[0] / rolls[-1], "monotonic, lower is better")
     assert np.all(np.diff(rolls) < 0), rolls  # 0.00868 → 0.00570 deg (19 s), 0.0448 → 0.0298 (10 s)
 

@@ -8,6 +8,7 @@ study's seven r_s values at 19 s and 10 s.
 from __future__ import annotations
 
 import csv
+import dataclasses
 
 import matplotlib.image as mpimg
 import numpy as np
@@ -17,7 +18,9 @@ from aerobalance.cli import main
 from aerobalance.plotting import figure_set
 from aerobalance.presets import preset
 from aerobalance.simulate import simulate
-from aerobalance.studies import RS_VALUES, rs_study
+from aerobalance.studies import rs_study
+
+RS_VALUES = (0.06, 0.03, 0.01, 0.0, -0.01, -0.03, -0.06)  # the study's r_s values, m (study §2.2)
 
 BASE = {"uam.png", "translation.png", "roll.png", "controls.png", "joints.png", "joint_velocities.png"}
 EXPECTED = {
@@ -102,21 +105,11 @@ def test_rs_study_cli(tmp_path, capsys):
 def test_rs_study_changes_only_the_battery_height():
     """At the preset's own r_s = −0.03 m the study's row is the preset's run, bit for bit."""
     from aerobalance.compare import metrics
-    from aerobalance.studies import with_rs
-    assert with_rs(preset("sliding-battery"), -0.06).model.body("battery").joint.origin == (0.0, -0.06)
+    from aerobalance.studies import RS_PATH, rs_spec
+    moved = rs_spec(duration=10).scenario({RS_PATH: -0.06})
+    assert moved.model == preset("sliding-battery").model.with_body(
+        "battery", joint=dataclasses.replace(preset("sliding-battery").model.body("battery").joint, origin=(0.0, -0.06)))
     (row,) = rs_study(values=(-0.03,), duration=10)
     plain = metrics(simulate(preset("sliding-battery", duration=10)))
-    assert row["max_roll_deg"] == plain["max_roll_deg"] and row["max_dx_mm"] == plain["max_dx_mm"]
-
-
-@pytest.mark.parametrize("duration", [19.0, 10.0])
-def test_r4_roll_falls_monotonically_as_rs_decreases(duration):
-    """Study §2.2, R4: max |roll| falls strictly as r_s goes from +0.06 to −0.06 m."""
-    rows = rs_study(duration=duration)
-    rolls = [r["max_roll_deg"] for r in rows]
-    print(f"R4 {duration:g} s: r_s -> max|roll| deg, ratio previous/this")
-    for r in rows:
-        print(f"  {r['r_s_m']:+.2f}  {r['max_roll_deg']:.4g}  {r['roll_ratio_prev']:.3g}")
-    print(f"  ratio +0.06/-0.06 = {rolls[0] / rolls[-1]:.3g}")
-    assert all(r["termination"] == "completed" for r in rows)
-    assert all(a > b for a, b in zip(rolls, rolls[1:]))
+    for key in ("max_roll_deg", "max_dx_mm", "max_dy_mm", "ee_max_error_mm", "mechanism_max_speed"):
+        assert row[key] == plain[key], key

@@ -272,7 +272,7 @@ def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_pat
     """Two workers, started either way (fork where safe, else spawn), give the one-process table."""
     if method not in __import__("multiprocessing").get_all_start_methods():
         pytest.skip(f"no {method} here")
-    monkeypatch.setattr(sweep, "_start_method", lambda: method)
+    monkeypatch.setattr(sweep.executors, "_start_method", lambda: method)
     spec = sweep.load_spec(_spec(tmp_path, SMALL))
     sweep.run_sweep(spec, tmp_path / method, workers=2, chunk_size=1, progress=False, plots=False)
     assert _table_csv(tmp_path / method) == _table_csv(local_small)
@@ -280,8 +280,8 @@ def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_pat
 
 def test_pool_forks_only_from_a_process_without_threads():
     """A fresh process forks its pool; once a parallel kernel has started numba's threads it spawns."""
-    code = ("from aerobalance import sweep; print(sweep._start_method()); import numba; "
-            "numba.get_num_threads(); print(sweep._start_method())")
+    code = ("from aerobalance.sweep import executors; print(executors._start_method()); import numba; "
+            "numba.get_num_threads(); print(executors._start_method())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["fork", "spawn"]
 

@@ -14,7 +14,7 @@ def add(sub):
 
 
 def run(args) -> int:
-    from ..compare import markdown, write_table
+    from ..tables import markdown, write_table
     from ..model.core import field_error
     from ..studies import RS_COLUMNS, rs_study
     if not args.duration > 0:

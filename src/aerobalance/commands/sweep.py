@@ -8,7 +8,7 @@ from pathlib import Path
 
 def add(sub):
     p = sub.add_parser("sweep", help="run a design sweep (grid, zip, ranges, random samples); resumable")
-    p.add_argument("spec", help="sweep specification .toml")
+    p.add_argument("spec", help="sweep specification .toml, or a shipped one by name (rs_study)")
     p.add_argument("--out", default=None, help="output folder (default out/sweeps/<name>); rerun to resume")
     p.add_argument("--executor", choices=("local", "ray"), default="local",
                    help="local process pool (default) or Ray")

@@ -1,4 +1,4 @@
-"""Preset models: the DJI S1000 UAV and the arms and mechanisms of DESIGN §4, as data.
+"""Preset models: the DJI S1000 UAV and the arms and mechanisms of the study, as data.
 
 Each model is a file of :file:`catalogue/` naming the parts it is made of (``parts =
 ["uav", "arm-2r", "battery-slider"]``, bodies in that order, which is the joint order) and

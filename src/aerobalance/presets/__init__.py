@@ -1,4 +1,4 @@
-"""The study's configurations as named presets (DESIGN §5): ``preset(name, duration=19)``.
+"""The study's configurations as named presets: ``preset(name, duration=19)``.
 
 Every preset is a TOML file of this package (docs/extending.md, "Adding a preset"): the tables
 of a scenario file (``[[laws]]``, ``[start]``, ``[solver]``, ``[stops]``, ``[bodies]``, …) plus

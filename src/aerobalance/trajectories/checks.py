@@ -16,7 +16,7 @@ import tomllib
 import numpy as np
 import tomli_w
 
-START_TOL = 1e-12    # m: the offset at t = 0 (the start point is the balanced start, DESIGN §9 D3)
+START_TOL = 1e-12    # m: the offset at t = 0 (the start point is the balanced start)
 FD_STEP = 1e-5       # s: central-difference step. For f' Lipschitz, |(f(t+h) - f(t-h))/2h - f'(t)|
                      # <= h/2 max|f''|, with f'' estimated from the sampled f' itself
 FD_RTOL = 1e-6       # plus this fraction of the compared derivative's largest magnitude (round-off)

@@ -1,4 +1,4 @@
-"""The end-effector held still (the at-rest test, DESIGN §9 D3): TOML ``type = "hold"``."""
+"""The end-effector held still (the at-rest test): TOML ``type = "hold"``."""
 
 from __future__ import annotations
 

@@ -21,9 +21,16 @@ import pytest
 
 import aerobalance as ab
 from aerobalance.model import ModelError
-from aerobalance.trajectories import (FigureEight, Line, Picking, check_trajectory, register_trajectory,
-                                      trajectory_from_dict, trajectory_types)
-from aerobalance.trajectories import registry
+from aerobalance.trajectories import (
+    FigureEight,
+    Line,
+    Picking,
+    check_trajectory,
+    register_trajectory,
+    registry,
+    trajectory_from_dict,
+    trajectory_types,
+)
 
 DOC = Path(__file__).parents[1] / "docs" / "extending.md"
 

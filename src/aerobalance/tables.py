@@ -41,12 +41,20 @@ def cell(value, fmt: str | None = None) -> str:
     return text(value, fmt).replace("|", "\\|")
 
 
+def header(columns) -> str:
+    """The header and rule lines of a Markdown table."""
+    return "| " + " | ".join(h for _, h, _ in columns) + " |\n|" + "---|" * len(columns)
+
+
+def row(values: dict, columns) -> str:
+    """One Markdown table line (a command that prints rows as they come prints these)."""
+    return "| " + " | ".join(cell(values.get(k), f) for k, _, f in columns) + " |"
+
+
 def markdown(rows, columns=None) -> str:
     """A Markdown table (also readable on a terminal)."""
     columns = columns or auto_columns(rows)
-    lines = ["| " + " | ".join(h for _, h, _ in columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(cell(r.get(k), f) for k, _, f in columns) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
+    return "\n".join([header(columns)] + [row(r, columns) for r in rows]) + "\n"
 
 
 def _csv_value(value):

@@ -4,6 +4,11 @@ from __future__ import annotations
 
 
 MUJOCO_STEPS = 1000
+# (key, header, format) of a row of the per-preset table (aerobalance.tables)
+COLUMNS = (("preset", "preset", None), ("steps", "steps", None), ("first_call_s", "first s", "{:.3f}"),
+           ("us_per_step", "us/step", "{:.3f}"))
+MUJOCO_COLUMNS = (("mj_euler", "MJ Euler", "{:.3f}"), ("mj_rk4", "MJ RK4", "{:.3f}"),
+                  ("euler_ratio", "Euler/ours", "{:.1f}"), ("rk4_ratio", "RK4/ours", "{:.1f}"))
 
 
 def add(sub):
@@ -43,22 +48,23 @@ def bench(args) -> int:
 
     from ..bench import base_and_joint_forces, time_scenario
     from ..presets import preset, preset_names
+    from ..tables import header, row
     names = args.presets or preset_names()
     if args.repeat < 1:
         raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
     t0 = time.perf_counter()
     time_scenario(preset(names[0], duration=args.duration), repeat=1)
     print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")
-    header = f"{'preset':30s} {'steps':>6s} {'first s':>8s} {'us/step':>8s}"
+    columns = COLUMNS
     if not args.no_mujoco:
         from ..validation.rollout import rollout_seconds
-        header += f" {'MJ Euler':>9s} {'MJ RK4':>8s} {'Euler/ours':>10s} {'RK4/ours':>9s}"
-    print(header)
+        columns += MUJOCO_COLUMNS
+    print(header(columns))
     # ours for every preset first: MuJoCo's rollout leaves threads that would slow what follows
     timed = [(name, preset(name, duration=args.duration)) for name in names]
     timed = [(name, scenario, time_scenario(scenario, repeat=args.repeat)) for name, scenario in timed]
     for name, scenario, t in timed:
-        line = f"{name:30s} {t['steps']:6d} {t['first_call_s']:8.3f} {t['us_per_step']:8.3f}"
+        measured = {"preset": name, **t}
         if not args.no_mujoco:
             # open loop: MuJoCo gets our run's thrust, roll torque and joint torques per step, over
             # the first second (an open-loop replay drifts off and diverges later; the cost per
@@ -68,7 +74,7 @@ def bench(args) -> int:
             start = np.concatenate([cs.qb0, cs.qm0])
             mj = {i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=args.repeat)
                   / len(controls) * 1e6 for i in ("Euler", "RK4")}
-            line += (f" {mj['Euler']:9.3f} {mj['RK4']:8.3f} {mj['Euler'] / t['us_per_step']:10.1f}"
-                     f" {mj['RK4'] / t['us_per_step']:9.1f}")
-        print(line, flush=True)
+            measured.update(mj_euler=mj["Euler"], mj_rk4=mj["RK4"], euler_ratio=mj["Euler"] / t["us_per_step"],
+                        rk4_ratio=mj["RK4"] / t["us_per_step"])
+        print(row(measured, columns), flush=True)
     return 0

@@ -11,6 +11,7 @@ next to it in its part file and overridable in a scenario file.
 
 from __future__ import annotations
 
+import copy
 import tomllib
 from functools import lru_cache
 from importlib.resources import files
@@ -42,14 +43,15 @@ def _read(path) -> dict:
 
 
 def model_table(name: str) -> dict:
-    """The ``[model]`` table of a catalogue model: its parts merged in order, then its overrides."""
+    """The ``[model]`` table of a catalogue model: its parts merged in order, then its overrides
+    (a copy: the caller may edit it)."""
     if name not in model_names():
         raise field_error("model", f"a preset model ({', '.join(model_names())}) or a [model] table", name)
     spec = dict(_read(CATALOGUE / f"{name}.toml"))
     table = {"name": name}
     for part in spec.pop("parts"):
         table = merged(table, _read(CATALOGUE / "parts" / f"{part}.toml"))
-    return merged(table, spec)
+    return copy.deepcopy(merged(table, spec))
 
 
 def load_model(name: str) -> Model:

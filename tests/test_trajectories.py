@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import aerobalance as ab
+import aerobalance.entry_points
 from aerobalance.model import ModelError
 from plugins import extending_section
 from aerobalance.trajectories import (
@@ -37,7 +38,7 @@ from aerobalance.trajectories import (
 def clean_registry(monkeypatch):
     """The registry as shipped, restored afterwards (a test's plug-ins do not leak)."""
     monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
-    monkeypatch.setattr(registry, "_entry_points_read", False)
+    monkeypatch.setattr(registry._ENTRY_POINTS, "loaded", False)
 
 
 @pytest.mark.parametrize("name", sorted(trajectory_types()))
@@ -104,7 +105,7 @@ def test_an_entry_point_is_read_when_its_type_is_first_asked_for(clean_registry,
     monkeypatch.setitem(sys.modules, "plugin_trajectories", plugin)
     eps = [EntryPoint("slow-eight", "plugin_trajectories:Slow", registry.ENTRY_POINT_GROUP)]
     seen = []
-    monkeypatch.setattr(registry, "entry_points", lambda group: seen.append(group) or eps)
+    monkeypatch.setattr(aerobalance.entry_points, "entry_points", lambda group: seen.append(group) or eps)
     assert trajectory_from_dict({"type": "figure-eight"}) == FigureEight()
     assert seen == []  # a built-in type does not read the entry points
     assert trajectory_from_dict({"type": "slow-eight", "period": 30.0}) == plugin.Slow(period=30.0)

@@ -10,9 +10,9 @@ package and costs about 25 ns per hook call (docs/extending.md).
 
 from __future__ import annotations
 
-from importlib.metadata import entry_points
 from pathlib import Path
 
+from ..entry_points import EntryPointGroup
 from ..model.core import field_error
 from .base import BalancingLaw
 from .counterweight_arm import CounterweightArm
@@ -29,7 +29,6 @@ ENTRY_POINT_GROUP = "aerobalance.laws"
 HOOKS = ("rows", "after_solve", "after_dynamics")
 
 _plugins: list[type[BalancingLaw]] = []
-_entry_points_loaded = False
 
 
 def _check_class(cls) -> None:
@@ -60,23 +59,17 @@ def register_law(cls: type[BalancingLaw]) -> type[BalancingLaw]:
     return cls
 
 
-def _load_entry_points() -> None:
-    global _entry_points_loaded
-    if _entry_points_loaded:
-        return
-    _entry_points_loaded = True
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        register_law(ep.load())
+_ENTRY_POINTS = EntryPointGroup(ENTRY_POINT_GROUP, register_law)
 
 
 def registry() -> dict[str, type[BalancingLaw]]:
     """Every law by kind: the study's, then the plug-ins (entry points read on first use)."""
-    _load_entry_points()
+    _ENTRY_POINTS.load()
     return {cls.kind: cls for cls in (*BUILTIN, *_plugins)}
 
 
 def plugins() -> tuple[type[BalancingLaw], ...]:
-    _load_entry_points()
+    _ENTRY_POINTS.load()
     return tuple(_plugins)
 
 

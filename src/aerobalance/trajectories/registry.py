@@ -13,8 +13,8 @@ See docs/extending.md ("Adding a trajectory") for the contract and a complete ex
 
 from __future__ import annotations
 
-from importlib.metadata import entry_points
 
+from ..entry_points import EntryPointGroup
 from ..model.core import field_error
 from ..model.io import dataclass_from_dict
 from .base import Trajectory
@@ -27,7 +27,6 @@ ENTRY_POINT_GROUP = "aerobalance.trajectories"
 BUILTIN: tuple[type[Trajectory], ...] = (FigureEight, Hold, Line, Picking)
 
 _REGISTRY: dict[str, type[Trajectory]] = {cls.type: cls for cls in BUILTIN}
-_entry_points_read = False
 
 
 def register_trajectory(cls: type[Trajectory]) -> type[Trajectory]:
@@ -49,26 +48,19 @@ def register_trajectory(cls: type[Trajectory]) -> type[Trajectory]:
     return cls
 
 
-def _read_entry_points() -> None:
-    """Register the classes of the ``aerobalance.trajectories`` entry points, once per process."""
-    global _entry_points_read
-    if _entry_points_read:
-        return
-    _entry_points_read = True
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        register_trajectory(ep.load())
+_ENTRY_POINTS = EntryPointGroup(ENTRY_POINT_GROUP, register_trajectory)
 
 
 def trajectory_types() -> dict[str, type[Trajectory]]:
     """Every registered trajectory by TOML ``type`` (built-ins, registered ones, entry points)."""
-    _read_entry_points()
+    _ENTRY_POINTS.load()
     return dict(_REGISTRY)
 
 
 def trajectory_class(name: str) -> type[Trajectory]:
     """The class registered under ``type = name`` (entry points are read on a miss)."""
     if name not in _REGISTRY:
-        _read_entry_points()
+        _ENTRY_POINTS.load()
     if name not in _REGISTRY:
         raise field_error("trajectory.type", f"one of {sorted(_REGISTRY)}", name)
     return _REGISTRY[name]

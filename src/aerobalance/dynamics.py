@@ -11,14 +11,14 @@ M_i = I_i α_i + (c_i − r_B) × m_i (a_ci − g⃗) − (r_f − r_B) × F_ext
 from __future__ import annotations
 
 import numpy as np
-from .jit import jitted
+from .jit import no_alloc
 
 from .kinematics import _frames, _split, compiled
 from .model.compiled import PRISMATIC, REVOLUTE, body_mask
 from .model.core import Model
 
 
-@jitted
+@no_alloc
 def rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
     """Inverse dynamics; writes joint torques ``tau`` (n) and per-body terms.
 
@@ -98,7 +98,7 @@ def rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
             tau[k] = cs[i, 0] * wrench[i, 0] + cs[i, 1] * wrench[i, 1]
 
 
-@jitted
+@no_alloc
 def set_reaction_k(wrench, mask, out):
     """Force (x, y) and moment about r_B that the bodies in ``mask`` exert on their supports."""
     out[0] = out[1] = out[2] = 0.0

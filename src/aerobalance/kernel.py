@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 from . import stages
-from .jit import jitted
+from .jit import jitted, stage
 from .layout import (CAUSES, COL, COLUMNS, COMPLETED, DYNAMICS_COLUMNS, I_NSTEPS, N_IPAR, N_PAR, NCOL, SOLVER_CODES,
                      S)
 from .layout import *  # noqa: F401,F403  the parameter and cause names, for callers of the kernel
@@ -33,9 +33,16 @@ def run_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, tra
     """
     d = make_data(cm.parent.shape[0], cm.n_joints, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel,
                   law_i, law_f, qb0, qm0)
+    logged, cause, detail = steps(cm, d, out, plugins)
+    return logged, cause, detail, d.s[S.cond]
+
+
+@stage
+def steps(cm, d, out, plugins):
+    """The step loop on the run's Data (which :func:`run_k` owns): (rows logged, cause, detail)."""
     plugin_rows, plugin_after_solve, plugin_after_dynamics = plugins
     stages.start_run(d)
-    n_steps = ipar[I_NSTEPS]
+    n_steps = d.ipar[I_NSTEPS]
     cause = COMPLETED
     detail = -1
     logged = 0
@@ -59,7 +66,7 @@ def run_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, tra
         if cause != COMPLETED or k == n_steps:
             break
         stages.integrate(k, cm, d)
-    return logged, cause, detail, d.s[S.cond]
+    return logged, cause, detail
 
 
 @jitted

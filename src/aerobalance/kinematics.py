@@ -15,7 +15,7 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from .jit import jitted
+from .jit import no_alloc
 
 from .model.compiled import PRISMATIC, REVOLUTE, CompiledModel, compile_model
 from .model.core import Model
@@ -25,7 +25,7 @@ from .model.core import Model
 # --------------------------------------------------------------------------------------
 
 
-@jitted
+@no_alloc
 def frames_k(cm, qb, qm, theta, cs, p, c):
     """Body angles θ_i (rad) with (cos θ_i, sin θ_i) in ``cs``, joint-frame origins p_i and CoGs
     c_i (world, m). One cosine/sine pair per revolute joint (and per angled fixed/prismatic
@@ -57,7 +57,7 @@ def frames_k(cm, qb, qm, theta, cs, p, c):
         c[i, 1] = p[i, 1] + st * cm.com[i, 0] + ct * cm.com[i, 1]
 
 
-@jitted
+@no_alloc
 def body_point_k(cs, p, body, local, out):
     """World position of a point given in a body's frame (``cs`` from :func:`frames_k`)."""
     ct, st = cs[body, 0], cs[body, 1]
@@ -65,7 +65,7 @@ def body_point_k(cs, p, body, local, out):
     out[1] = p[body, 1] + st * local[0] + ct * local[1]
 
 
-@jitted
+@no_alloc
 def point_jacobian_k(cm, cs, p, body, rx, ry, J, slot):
     """J[slot] (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (docs/equations.md, "Kinematics and momentum").
 
@@ -88,7 +88,7 @@ def point_jacobian_k(cm, cs, p, body, rx, ry, J, slot):
         j = cm.parent[j]
 
 
-@jitted
+@no_alloc
 def cog_jacobians_k(cm, cs, p, c, Jc, Jt):
     """CoG Jacobians Jc[i] (2 × n) and angle Jacobians Jt[i] (n) w.r.t. q_m of every body."""
     for i in range(cm.parent.shape[0]):
@@ -102,7 +102,7 @@ def cog_jacobians_k(cm, cs, p, c, Jc, Jt):
             j = cm.parent[j]
 
 
-@jitted
+@no_alloc
 def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
     """Momentum matrix of the bodies in ``mask`` about r_B: L_S = Hb v_b + Hm q̇_m (study eq. 2.2.6).
 
@@ -147,7 +147,7 @@ def momentum_matrix_k(cm, mask, rb, c, Jc, Jt, Hb, Hm):
     return msum
 
 
-@jitted
+@no_alloc
 def set_cog_k(cm, mask, c, rb, out):
     """Mass of the bodies in ``mask`` (kg), returned, and their CoG relative to r_B (world axes,
     m) into ``out`` (study eq. 2.2.1); ``out`` is left as it is for a massless set."""
@@ -166,7 +166,7 @@ def set_cog_k(cm, mask, c, rb, out):
     return msum
 
 
-@jitted
+@no_alloc
 def inv3_k(A, out):
     """out = A⁻¹ for a 3 × 3 A (adjugate over determinant); returns the determinant."""
     a00, a01, a02 = A[0, 0], A[0, 1], A[0, 2]

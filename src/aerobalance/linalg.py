@@ -11,11 +11,11 @@ import math
 
 import numpy as np
 
-from .jit import jitted
+from .jit import no_alloc
 from .kinematics import inv3_k
 
 
-@jitted
+@no_alloc
 def add_row(A, b, r, g0, g1, g2, Gm, target, X, y):
     """Row r of A q̇ = b for a velocity Gb·v_b + Gm·q̇ = target, with v_b = y − X q̇ (study §1.3; docs/equations.md, "The task stack")."""
     for k in range(A.shape[1]):
@@ -23,7 +23,7 @@ def add_row(A, b, r, g0, g1, g2, Gm, target, X, y):
     b[r] = target - (g0 * y[0] + g1 * y[1] + g2 * y[2])
 
 
-@jitted
+@no_alloc
 def invert(M, k, out, work):
     """Inverse of M[:k,:k] into out[:k,:k]; returns False when singular.
 
@@ -65,7 +65,7 @@ def invert(M, k, out, work):
     return True
 
 
-@jitted
+@no_alloc
 def norm1(M, k):
     best = 0.0
     for j in range(k):
@@ -76,7 +76,7 @@ def norm1(M, k):
     return best
 
 
-@jitted
+@no_alloc
 def solve_stack_k(A, b, kind, damping, winv, q0, qd, B, Binv, work, tmp):
     """Solve A q̇ = b (study §1.3, §4.1; docs/equations.md, "Solvers"); returns the condition-number estimate (inf if singular).
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from .balancing.dispatch import law_after_dynamics, law_after_solve, law_rows
 from .dynamics import rnea_k, set_reaction_k
-from .jit import jitted
+from .jit import stage
 from .kinematics import (body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k,
                          set_cog_k)
 from .layout import (COL, COMPLETED, CRASH, EE_ERROR, I_DYNAMICS, I_EE_BODY, I_GRASP_STEP, I_JOINT_LIMITS,
@@ -32,7 +32,7 @@ from .layout import (COL, COMPLETED, CRASH, EE_ERROR, I_DYNAMICS, I_EE_BODY, I_G
 from .linalg import add_row, solve_stack_k
 
 
-@jitted
+@stage
 def kinematics(k, cm, d):
     """Frames, CoG Jacobians and the momentum matrix H = [H_b | H_m] at q_k; X = H_b⁻¹H_m and
     y = H_b⁻¹L of the generalized Jacobian; the EE position and Jacobian (study §2.2, eqs
@@ -56,7 +56,7 @@ def kinematics(k, cm, d):
     point_jacobian_k(cm, d.cs, d.p, d.ipar[I_EE_BODY], d.ee[0], d.ee[1], d.Je, 0)
 
 
-@jitted
+@stage
 def external_forces(k, cm, d):
     """*Extension point.* External forces at step k: today the payload's force on the EE
     F = m_l (g⃗ − a_e) + F_con, F_con = (0, max(0, k_s (y_s − y_e))), a_e by backward difference
@@ -85,7 +85,7 @@ def external_forces(k, cm, d):
     d.s[S.fy] = fy
 
 
-@jitted
+@stage
 def task_rows(k, cm, d, plugin_rows):
     """*Extension point (the resolution level: velocity today).* The task stack A q̇ = b at k:
     the two EE rows v_e = v_des + K_track (r_des − r_e), then each law's rows in table order,
@@ -113,7 +113,7 @@ def task_rows(k, cm, d, plugin_rows):
             d.q0[j] = -gain * d.cog[0] * gx
 
 
-@jitted
+@stage
 def solve(k, cm, d):
     """Solve the stack for q̇_k (exact, weighted minimum norm or damped least squares; study §4.1;
     docs/equations.md, "Task stack"); returns COMPLETED, or SINGULAR / NONFINITE to stop."""
@@ -131,7 +131,7 @@ def solve(k, cm, d):
     return COMPLETED
 
 
-@jitted
+@stage
 def post_solve(k, cm, d, plugin_after_solve):
     """The base velocity v_b = y − X q̇ (study eq. 2.2.9), then each law's post-solve update."""
     for i in range(3):
@@ -144,7 +144,7 @@ def post_solve(k, cm, d, plugin_after_solve):
         law_after_solve(k, cm, d, t, plugin_after_solve)
 
 
-@jitted
+@stage
 def measure(k, cm, d):
     """*Extension point.* The state the controllers see: exact today (sensors later)."""
     for i in range(3):
@@ -152,13 +152,13 @@ def measure(k, cm, d):
         d.vb_meas[i] = d.vb[i]
 
 
-@jitted
+@stage
 def outer_controller(k, cm, d):
     """*Extension point.* The roll set-point of an outer loop: none today (the study lets x drift)."""
     d.s[S.roll_ref] = 0.0
 
 
-@jitted
+@stage
 def controller(k, cm, d):
     """Altitude and roll PID from the measured state at k, integrals up to k − 1 (study §1.2.3,
     eqs 1.2.6–1.2.7, Table 1.2; docs/equations.md, "UAV control"); U1 with the hover feed-forward."""
@@ -170,14 +170,14 @@ def controller(k, cm, d):
                      - par[P_KIR] * d.s[S.iphi])
 
 
-@jitted
+@stage
 def plant(k, cm, d):
     """*Extension point.* What reaches the UAV of the commanded U1, U2: all of it today."""
     d.s[S.U1] = d.s[S.U1_cmd]
     d.s[S.U2] = d.s[S.U2_cmd]
 
 
-@jitted
+@stage
 def inverse_dynamics(k, cm, d, plugin_after_dynamics):
     """Backward-difference accelerations (zero at k = 0), then, where the log or a law needs them,
     the joint torques and the reaction wrenches on the UAV by recursive Newton–Euler on the moving
@@ -202,7 +202,7 @@ def inverse_dynamics(k, cm, d, plugin_after_dynamics):
     set_reaction_k(d.wrench, d.sets[d.ipar[I_REPORT_SET]], d.react)
 
 
-@jitted
+@stage
 def log(k, cm, d, row):
     """Write state k into its log row (columns: :data:`aerobalance.layout.COLUMNS`, then q, q̇,
     q̈, τ per joint)."""
@@ -231,7 +231,7 @@ def log(k, cm, d, row):
         row[NCOL + 3 * n + j] = d.tau[j]
 
 
-@jitted
+@stage
 def stops(k, cm, d):
     """The stop criteria on state k, all thresholds from the scenario (its ``stops`` table):
     returns (cause, joint index or −1); COMPLETED goes on."""
@@ -263,7 +263,7 @@ def stops(k, cm, d):
     return COMPLETED, -1
 
 
-@jitted
+@stage
 def integrate(k, cm, d):
     """From k to k + 1 (explicit Euler; study §2.2, eqs 2.2.10–2.2.14; docs/equations.md,
     "Momentum update"): the momentum with U_k, gravity and the external forces at k, the EE
@@ -296,13 +296,13 @@ def integrate(k, cm, d):
         d.qd_prev[j] = d.qd[j]
 
 
-@jitted
+@stage
 def ee_error(k, d):
     """|r_e − r_des| at k (m), for the log and the ``ee_error`` stop."""
     d.s[S.ee_error] = math.hypot(d.ee[0] - d.traj_pos[k, 0], d.ee[1] - d.traj_pos[k, 1])
 
 
-@jitted
+@stage
 def start_run(d):
     """What is NaN for the whole run when the inverse dynamics is off (its log columns)."""
     if d.ipar[I_DYNAMICS] == 0:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..jit import jitted
+from ..jit import stage
 from ..kinematics import momentum_matrix_k, set_cog_k
 from ..layout import P_DT
 from ..linalg import add_row
@@ -28,7 +28,7 @@ P = slots(Params)
 CW0_X, CW0_Y, ARM0_X, ARM0_Y = range(4)
 
 
-@jitted
+@stage
 def rows(k, cm, d, t, r):
     """Two rows: the counterweight CoG r_c (about r_B, world axes) reaches
     r_c* = r_c,0 − (m_arm/m_cw)(r_G − r_G,0) within the step (study eqs 2.4.1–2.4.3)."""

@@ -4,7 +4,7 @@
 
 Do not edit: the compiled dispatch of each law hook by kernel code (the table index)."""
 
-from ..jit import jitted
+from ..jit import stage
 from ..layout import LAW_CODE
 from . import static_slider
 from . import static_pendulum
@@ -16,7 +16,7 @@ from . import zero_reaction_torque
 N_BUILTIN = 6
 
 
-@jitted
+@stage
 def law_rows(k, cm, d, t, r, plugin_rows):
     """Call the ``rows`` hook of law t."""
     code = d.law_i[t, LAW_CODE]
@@ -36,7 +36,7 @@ def law_rows(k, cm, d, t, r, plugin_rows):
         plugin_rows[code - N_BUILTIN](k, cm, d, t, r)
 
 
-@jitted
+@stage
 def law_after_solve(k, cm, d, t, plugin_after_solve):
     """Call the ``after_solve`` hook of law t."""
     code = d.law_i[t, LAW_CODE]
@@ -46,7 +46,7 @@ def law_after_solve(k, cm, d, t, plugin_after_solve):
         plugin_after_solve[code - N_BUILTIN](k, cm, d, t)
 
 
-@jitted
+@stage
 def law_after_dynamics(k, cm, d, t, plugin_after_dynamics):
     """Call the ``after_dynamics`` hook of law t."""
     code = d.law_i[t, LAW_CODE]

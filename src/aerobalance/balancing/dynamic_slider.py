@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..jit import jitted
+from ..jit import stage
 from ..kinematics import set_cog_k
 from ..layout import P_DT
 from ..model.core import field_error
@@ -26,7 +26,7 @@ P = slots(Params)
 assert (P.joint, P.torque_set) == (REACTING.joint, REACTING.torque_set)
 
 
-@jitted
+@stage
 def rows(k, cm, d, t, r):
     """q̇_s,k = q̇_s,k−1 + Δt q̈_s with q̈_s = sign (m_c g x_s − T_{k−1})/(m_c r_s) and
     x_s = (q_s + x₀ − r_s tan φ) cos φ (study §3.3; docs/equations.md); T_−1 is the static moment."""

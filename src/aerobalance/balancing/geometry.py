@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import kinematics as kin
 from ..dynamics import set_reaction_k
-from ..jit import jitted
+from ..jit import stage
 from ..model.core import field_error
 from .base import slots
 
@@ -44,7 +44,7 @@ def slider_target(model, q, law_joint: str, bodies) -> float:
     return x_s / math.cos(phi) + r_s * math.tan(phi) - x0
 
 
-@jitted
+@stage
 def joint_rate_row(d, r, joint, rate):
     """Row r: the joint's rate equals ``rate`` (a law that commands its joint directly)."""
     for jj in range(d.A.shape[1]):
@@ -63,7 +63,7 @@ class Reacting(NamedTuple):
 REACTING = slots(Reacting)
 
 
-@jitted
+@stage
 def store_reaction_moment(k, cm, d, t):
     """After the inverse dynamics: T_k, the moment of the law's ``torque_set`` on the UAV, into
     ``law_state[t, 0]``, for the law's row at k + 1 (study §3.1, §3.3)."""

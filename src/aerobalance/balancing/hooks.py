@@ -49,13 +49,14 @@ def signatures():
 
 
 def law_hook(fn):
-    """Compile a plug-in law's ``rows(k, cm, d, t, r)`` hook for the loop's pointer table."""
-    return njit(signatures()[0], cache=True)(fn)
+    """Compile a plug-in law's ``rows(k, cm, d, t, r)`` hook for the loop's pointer table
+    (like the built-in hooks, without reference counting: a hook reads Data and allocates nothing)."""
+    return njit(signatures()[0], cache=True, nogil=True, _nrt=False)(fn)
 
 
 def law_hook_after(fn):
     """Compile a plug-in law's ``after_solve`` or ``after_dynamics(k, cm, d, t)`` hook."""
-    return njit(signatures()[1], cache=True)(fn)
+    return njit(signatures()[1], cache=True, nogil=True, _nrt=False)(fn)
 
 
 def _no_rows(k, cm, d, t, r):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..jit import jitted
+from ..jit import stage
 from ..layout import P_DT
 from ..model.core import field_error
 from .base import BalancingLaw, slots
@@ -22,7 +22,7 @@ P = slots(Params)
 assert (P.joint, P.torque_set) == (REACTING.joint, REACTING.torque_set)
 
 
-@jitted
+@stage
 def rows(k, cm, d, t, r):
     """q̇_RW,k = q̇_RW,k−1 + Δt T_{k−1}/I_RW (study eq. 3.1.3): its reaction cancels T."""
     j = d.law_i[t, P.joint]

@@ -103,13 +103,13 @@ def dispatch_source() -> str:
     lines = ['"""Generated from aerobalance.balancing.registry.BUILTIN by', '',
              '    python -m aerobalance.balancing.registry', '',
              'Do not edit: the compiled dispatch of each law hook by kernel code (the table index)."""', '',
-             'from ..jit import jitted', 'from ..layout import LAW_CODE']
+             'from ..jit import stage', 'from ..layout import LAW_CODE']
     for cls in BUILTIN:
         lines.append(f"from . import {cls.__module__.rsplit('.', 1)[1]}")
     lines.append(f"\nN_BUILTIN = {len(BUILTIN)}")
     for hook in HOOKS:
         args = "k, cm, d, t, r" if hook == "rows" else "k, cm, d, t"
-        lines += ["", "", "@jitted", f"def law_{hook}({args}, plugin_{hook}):",
+        lines += ["", "", "@stage", f"def law_{hook}({args}, plugin_{hook}):",
                   f'    """Call the ``{hook}`` hook of law t."""', "    code = d.law_i[t, LAW_CODE]"]
         first = True
         for code, cls in enumerate(BUILTIN):

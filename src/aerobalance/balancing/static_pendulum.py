@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..jit import jitted
+from ..jit import stage
 from ..kinematics import set_cog_k
 from ..layout import P_DT, S
 from ..model.core import field_error
@@ -27,7 +27,7 @@ class Params(NamedTuple):
 P = slots(Params)
 
 
-@jitted
+@stage
 def rows(k, cm, d, t, r):
     """q̇_p = (q_p* − q_p)/Δt with q_p* = arcsin(x_s/a_c) − φ (study §2.3, sign corrected; the
     pivot offset included); a target beyond the reach saturates and is flagged (``saturated``)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..jit import jitted
+from ..jit import stage
 from ..kinematics import set_cog_k
 from ..layout import P_DT, S
 from ..model.core import field_error
@@ -25,7 +25,7 @@ class Params(NamedTuple):
 P = slots(Params)
 
 
-@jitted
+@stage
 def rows(k, cm, d, t, r):
     """q̇_c = (q_c* − q_c)/Δt with q_c* = x_s/cos φ + r_s tan φ − x₀ and x_s = −(m_arm/m_c) ⁰r_G,x
     (study eqs 2.2.2–2.2.4); a held payload counts as the mass its vertical load stands for."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from ..jit import jitted
+from ..jit import stage
 from ..kinematics import momentum_matrix_k
 from ..layout import I_EE_BODY, I_SYMPLECTIC, P_DT, S
 from ..linalg import add_row
@@ -26,7 +26,7 @@ P = slots(Params)
 K_ARM, EXTERNAL, TRANSPORT, GRAVITY = 0, 1, 2, 4
 
 
-@jitted
+@stage
 def rows(k, cm, d, t, r):
     """f q̇_m = b_f: K_a,k+1 = K_a,k + Δt (gravity + external − v_B × P_a) (study eqs 3.2.1–3.2.7).
 
@@ -50,7 +50,7 @@ def rows(k, cm, d, t, r):
     add_row(d.A, d.b, r, hb[2, 0], hb[2, 1], hb[2, 2], hm[2], target, d.X, d.yv)
 
 
-@jitted
+@stage
 def after_solve(k, cm, d, t):
     """The arm side's momentum at k from the solved rates (same v_B × P pairing as L), for the
     target of k + 1; with the gravity term, a payload on the arm side counts as external."""

@@ -22,12 +22,10 @@ import pytest
 import tomli_w
 
 import aerobalance as ab
-from aerobalance import stages
 from aerobalance.balancing import law_from_dict, registry
 from aerobalance.balancing.base import slots
-from aerobalance.balancing.dispatch import law_rows
+from aerobalance.kernel import rows_at_start_k
 from aerobalance.model import ModelError
-from aerobalance.run_data import make_data
 from aerobalance.scenario import SetTable
 from aerobalance.simulate import compile_scenario, solve_start
 
@@ -139,16 +137,10 @@ def test_rows_hook_writes_exactly_its_n_rows(kind):
     cs = compile_scenario(s)
     t = next(i for i, x in enumerate(s.laws) if x is law)
     r0 = 2 + sum(type(x).n_rows for x in s.laws[:t])
-    d = make_data(cs.cm.parent.shape[0], cs.cm.n_joints, cs.par, cs.ipar, cs.sets, cs.winv, cs.qlo, cs.qhi,
-                  cs.vlim, cs.traj_pos, cs.traj_vel, cs.law_i, cs.law_f, cs.qb0, cs.qm0)
-    stages.kinematics(0, cs.cm, d)
-    stages.external_forces(0, cs.cm, d)
-    d.A[:] = np.nan
-    d.b[:] = np.nan
-    law_rows(0, cs.cm, d, t, r0, cs.plugins[0])
-    written = np.isfinite(d.A).all(axis=1) & np.isfinite(d.b)
-    untouched = np.isnan(d.A).all(axis=1) & np.isnan(d.b)
-    mine = np.zeros(len(d.b), bool)
+    A, b = rows_at_start_k(*cs.kernel_args(), cs.plugins, t, r0)
+    written = np.isfinite(A).all(axis=1) & np.isfinite(b)
+    untouched = np.isnan(A).all(axis=1) & np.isnan(b)
+    mine = np.zeros(len(b), bool)
     mine[r0:r0 + type(law).n_rows] = True
     assert written[mine].all() and untouched[~mine].all(), (written, untouched)
 

@@ -20,7 +20,7 @@ def compiled_functions():
     for path in sorted(SRC.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef) and any(
-                    getattr(dec, "id", getattr(dec, "attr", "")) in ("jitted", "no_alloc", "stage", "law_hook",
+                    getattr(dec, "id", getattr(dec, "attr", "")) in ("jitted", "no_alloc", "stage", "no_wrapper", "law_hook",
                                                                       "law_hook_after")
                     for dec in node.decorator_list):
                 yield path.relative_to(SRC), node

@@ -57,4 +57,6 @@ jitted = njit(cache=True, nogil=True)
 no_alloc = njit(cache=True, nogil=True, _nrt=False)
 # The stages and the laws' hooks take Data (a tuple of some 60 arrays) by value: marked for LLVM
 # to inline into the step loop, none is a call that copies it (without: the step ≈ 1.5× slower).
-stage = njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+# Neither is called from Python: no wrapper that boxes Data is compiled (a third of the compile time).
+stage = njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True)
+no_wrapper = njit(cache=True, nogil=True, no_cpython_wrapper=True)  # compiled code's own helpers

@@ -18,10 +18,11 @@ from .layout import (CAUSES, COL, COLUMNS, COMPLETED, DYNAMICS_COLUMNS, I_NSTEPS
                      S)
 from .layout import *  # noqa: F401,F403  the parameter and cause names, for callers of the kernel
 from .linalg import solve_stack_k
+from .balancing.dispatch import law_rows
 from .run_data import make_data
 
 __all__ = ["CAUSES", "COL", "COLUMNS", "DYNAMICS_COLUMNS", "N_IPAR", "N_PAR", "NCOL", "SOLVER_CODES",
-           "column_stats_k", "run_k", "solve_stack_k"]
+           "column_stats_k", "rows_at_start_k", "run_k", "solve_stack_k"]
 
 
 @jitted
@@ -67,6 +68,26 @@ def steps(cm, d, out, plugins):
             break
         stages.integrate(k, cm, d)
     return logged, cause, detail
+
+
+@jitted
+def rows_at_start_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, plugins,
+                    t, r0):
+    """The stack (A, b) after law t alone wrote its rows from row r0 at step 0, every other entry
+    NaN: what a law's ``rows`` hook writes, for the conformance suite and plug-in authors."""
+    d = make_data(cm.parent.shape[0], cm.n_joints, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel,
+                  law_i, law_f, qb0, qm0)
+    _first_rows(cm, d, plugins[0], t, r0)
+    return d.A.copy(), d.b.copy()
+
+
+@stage
+def _first_rows(cm, d, plugin_rows, t, r0):
+    stages.kinematics(0, cm, d)
+    stages.external_forces(0, cm, d)
+    d.A[:] = np.nan
+    d.b[:] = np.nan
+    law_rows(0, cm, d, t, r0, plugin_rows)
 
 
 @jitted

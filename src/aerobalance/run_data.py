@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .jit import jitted
+from .jit import no_wrapper
 from .layout import LAW_FLOAT_SLOTS, LAW_INT_SLOTS, LAW_STATE_SLOTS, N_SCALARS, P_IPHI0, S
 
 
@@ -90,7 +90,7 @@ class Data(NamedTuple):
     full: np.ndarray       # int64[nb], every body
 
 
-@jitted
+@no_wrapper
 def make_data(nb, n, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law_i, law_f, qb0, qm0):
     """A new :class:`Data` for a run from the start ``(qb0, qm0)``: state at rest, buffers zeroed."""
     nt = law_i.shape[0]

@@ -53,7 +53,7 @@ def kinematics(k, cm, d):
             d.X[i, j] = d.Hbinv[i, 0] * d.Hm[0, j] + d.Hbinv[i, 1] * d.Hm[1, j] + d.Hbinv[i, 2] * d.Hm[2, j]
         d.yv[i] = d.Hbinv[i, 0] * d.L[0] + d.Hbinv[i, 1] * d.L[1] + d.Hbinv[i, 2] * d.L[2]
     body_point_k(d.cs, d.p, d.ipar[I_EE_BODY], d.par[P_EE_LX:P_EE_LY + 1], d.ee)
-    point_jacobian_k(cm, d.cs, d.p, d.ipar[I_EE_BODY], d.ee[0], d.ee[1], d.Je, 0)
+    point_jacobian_k(cm, d.cs, d.p, d.ipar[I_EE_BODY], d.ee[0], d.ee[1], d.Je, np.int64(0))
 
 
 @stage
@@ -94,11 +94,13 @@ def task_rows(k, cm, d, plugin_rows):
     n = cm.n_joints
     kp = d.par[P_TRACK_GAIN]
     ee, qb = d.ee, d.qb
-    add_row(d.A, d.b, 0, 1.0, 0.0, -(ee[1] - qb[1]), d.Je[0, 0],
+    # row indices as int64, not literals: a literal argument compiles a callee once more
+    r = np.int64(0)
+    add_row(d.A, d.b, r, 1.0, 0.0, -(ee[1] - qb[1]), d.Je[0, 0],
             d.traj_vel[k, 0] + kp * (d.traj_pos[k, 0] - ee[0]), d.X, d.yv)
-    add_row(d.A, d.b, 1, 0.0, 1.0, ee[0] - qb[0], d.Je[0, 1],
+    add_row(d.A, d.b, r + 1, 0.0, 1.0, ee[0] - qb[0], d.Je[0, 1],
             d.traj_vel[k, 1] + kp * (d.traj_pos[k, 1] - ee[1]), d.X, d.yv)
-    r = 2
+    r += 2
     d.s[S.saturated] = 0.0
     for t in range(d.law_i.shape[0]):
         law_rows(k, cm, d, t, r, plugin_rows)

@@ -1,24 +1,42 @@
-"""What the claim tests share: preset runs simulated once per test session, and the printed
-table of measured ratios (``pytest -s`` shows it)."""
+"""What the claim tests share: preset runs simulated once per test session, the claims' run
+cache built on them, and the printed table of measured ratios (``pytest -s`` shows it)."""
 
 from __future__ import annotations
 
 import pytest
 
 import aerobalance as ab
+from aerobalance.claims import StudyRuns
 
 _RUNS: dict = {}
 
 
 def preset_run(name, duration, label="", completed=True, **changes) -> ab.Result:
-    """``simulate(preset(name, duration=duration, **changes))``, once per (name, duration, label):
-    the label names a variant so that each is cached apart. ``completed``: assert it ran to the end."""
-    key = (name, duration, label)
+    """``simulate(preset(name, duration=duration, **changes))``, once per test session.
+
+    Runs are cached by the resolved scenario's hash, so two variants never share a run whatever
+    their ``label`` (a readable name of the variant, shown when ``completed`` fails); ``duration``
+    None keeps the preset's own trajectory (the picking presets). ``completed``: assert the run
+    reached its end.
+    """
+    scenario = ab.preset(name, **changes) if duration is None else ab.preset(name, duration=duration, **changes)
+    key = scenario.hash()
     if key not in _RUNS:
-        _RUNS[key] = ab.simulate(ab.preset(name, duration=duration, **changes))
+        _RUNS[key] = ab.simulate(scenario)
     result = _RUNS[key]
-    assert not completed or result.termination == "completed", (key, result.termination)
+    assert not completed or result.termination == "completed", (name, duration, label, result.termination)
     return result
+
+
+def study_runs(variants: dict | None = None) -> StudyRuns:
+    """The claims' run cache on the session's runs; ``variants``: {preset: scenario changes}
+    for a sensitivity study (the other presets run unchanged)."""
+    variants = variants or {}
+
+    def runner(name, period):
+        return preset_run(name, period, "variant" if name in variants else "", completed=False,
+                          **variants.get(name, {})).summary
+    return StudyRuns(runner=runner)
 
 
 class RatioTable:

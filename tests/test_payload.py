@@ -20,7 +20,7 @@ import aerobalance as ab
 from aerobalance.balancing import StaticSlider
 from aerobalance import cli, kinematics as kin
 from aerobalance.model import ModelError
-from aerobalance.payload import PICK_CONFIGS, pick_name, pick_table, run_picks
+from aerobalance.payload import PICK_CONFIGS, pick_name, run_picks
 from aerobalance.scenario import Payload
 from aerobalance.trajectories import trajectory_from_dict
 from aerobalance.trajectories.picking import DEFAULT_LIFT_RISE, Picking
@@ -35,9 +35,7 @@ def picks():
 
 def _completed(picks, name):
     r = picks[name]
-    if r.termination != "completed":
-        pytest.skip(f"pick/{name} ends early ({r.termination} at {r.t[-1]:.2f} s): its zero-torque arm side "
-                    "must store the payload's angular impulse and spins up (docs/payload.md, the 3R runs)")
+    assert r.termination == "completed", f"pick/{name} ends {r.termination} at {r.t[-1]:.2f} s"
     return r
 
 
@@ -217,48 +215,13 @@ def test_momentum_changes_by_thrust_gravity_and_payload(picks, name):
     assert np.abs(_momentum_residual(r, payload=False)).max() > 1.0
 
 
-# --- the study's comparisons (parameters-and-corrections.md §6, R25–R31) -----------------------------
+# --- behaviour behind the study's comparisons R25–R31 (statuses: tests/test_claims.py) ----------------
 
 
-def test_R25_initial_2r_with_the_load(picks):
-    """Study: unstable with this load and PID (not reported). Ours: completes; the roll and altitude
-    loops are linear PIDs that are stable (Routh), so the bounded payload moment (≤ 0.46 N·m) only
-    rolls the UAV by 0.16° and lets it drift 115 mm. DEVIATION, see docs/payload.md."""
-    r = picks["initial-2r"]
-    print(f"\nR25 initial-2r: {r.termination}, max|roll| {math.degrees(_max_roll(r)):.3g} deg, "
-          f"max|dx| {1e3 * r.summary['max_abs_dx']:.3g} mm")
-    assert r.termination == "completed"
-    assert math.degrees(_max_roll(r)) < 0.5
-
-
-def test_R26_altitude_alike_x_smaller_without_moment_and_speeds_within_limits(picks):
-    rows = {row["config"]: row for row in pick_table(list(picks.values()))}
-    done = [n for n, r in picks.items() if r.termination == "completed"]
-    loss = np.array([rows[n]["altitude_loss_mm"] for n in done])
-    print("\nR26 altitude loss (mm):", {n: round(rows[n]["altitude_loss_mm"], 2) for n in done})
-    print("R26 max |dx| (mm):", {n: round(rows[n]["max_abs_dx_mm"], 2) for n in done})
-    # study: "almost identical"; ours 101.0–101.2 mm (the altitude PID's lag behind the 4.9 N load)
-    assert loss.max() - loss.min() < 0.02 * loss.mean()
-    # study: two runs with less than half the others' x excursion; ours: the runs whose mechanism
-    # cancels the payload's moment too (arm-on-slider, both batteries — the static one balances the
-    # held load in the pick presets — and the 3R on the slider) against those that leave it to the PID
-    worst_moment_free = max(rows[n]["max_abs_dx_mm"] for n in ("arm-on-slider", "dynamic-sliding-battery",
-                                                               "sliding-battery", "arm-on-slider-3r"))
-    assert worst_moment_free < 0.5 * min(rows["initial-3r"]["max_abs_dx_mm"], rows["initial-2r"]["max_abs_dx_mm"])
-    # study: every run respects the joint velocity limits (ours: every run that completes)
-    assert all(rows[n]["within_velocity_limits"] == "yes" for n in done)
-
-
-def test_R27_dynamic_battery_rolls_less_than_static_and_vibrates_after_the_grasp(picks):
-    static, dynamic = picks["sliding-battery"], picks["dynamic-sliding-battery"]
-    r_max = dynamic["roll"].max() / static["roll"].max()
-    r_min = dynamic["roll"].min() / static["roll"].min()
-    print(f"\nR27 dynamic/static: max roll ratio {r_max:.3g} (study ≈ 0.5), min roll ratio {r_min:.3g} (study ≈ 1)")
-    # the pick presets' static battery balances the load too (presets/pick/*.toml); balancing the arm links
-    # only gave ≈ 0.04 for both, the payload's whole moment reaching the UAV (docs/payload.md)
-    assert r_max < 0.85  # measured 0.74: lower, not quite halved
-    assert 0.7 < r_min < 1.6  # measured 1.36: about the same
-    # vibrations: the battery is an undamped oscillator at √(g/|r_s|)/2π = 2.9 Hz (DESIGN §3.7)
+def test_dynamic_battery_vibrates_at_its_own_mode_after_the_grasp(picks):
+    """The dynamic battery is an undamped oscillator at √(g/|r_s|)/2π = 2.9 Hz (docs/equations.md,
+    dynamic balancing laws): the grasp excites it, shifted a little by the coupled roll loop (R27)."""
+    dynamic = picks["dynamic-sliding-battery"]
     t, roll = dynamic.t, dynamic["roll"]
     wiggle = roll - savgol_filter(roll, 1001, 3)
     before = np.abs(wiggle[(t > 1.0) & (t < dynamic.scenario.payload.grasp_time)]).max()
@@ -266,50 +229,19 @@ def test_R27_dynamic_battery_rolls_less_than_static_and_vibrates_after_the_grasp
     after = np.abs(wiggle[after_mask]).max()
     spectrum = np.abs(np.fft.rfft(wiggle[after_mask] * np.hanning(after_mask.sum())))
     freq = np.fft.rfftfreq(after_mask.sum(), dynamic.scenario.dt)[np.argmax(spectrum)]
-    print(f"R27 vibration amplitude before grasp {before:.2g} rad, after lift-off {after:.2g} rad, at {freq:.2f} Hz")
-    assert after > 30 * before  # measured ≈ 230×
-    assert 2.5 < freq < 4.0  # measured 3.37 Hz: the battery mode, shifted by the coupled roll loop
+    r_s = dynamic.scenario.model.body("battery").joint.origin[1]
+    print(f"\nvibration amplitude before grasp {before:.2g} rad, after lift-off {after:.2g} rad, at {freq:.2f} Hz")
+    assert after > 30 * before
+    assert freq == pytest.approx(math.sqrt(9.81 / abs(r_s)) / (2 * math.pi), rel=0.2)
 
 
-def test_R28_3r_without_compensation_rolls_10x_more_than_the_dynamic_battery(picks):
-    """Study: ≥ 10× both 2R batteries. Compared with the dynamic battery only: our static battery
-    leaves the payload's moment to the PID (R27), which the study's evidently did not."""
-    r = _completed(picks, "initial-3r")
-    roll = _max_roll(r)
-    print(f"\nR28 initial-3r / dynamic battery {roll / _max_roll(picks['dynamic-sliding-battery']):.3g}, "
-          f"/ static battery {roll / _max_roll(picks['sliding-battery']):.3g} (study ≥ 10 both)")
-    assert roll >= 10 * _max_roll(picks["dynamic-sliding-battery"])  # measured 13×
-    assert roll >= 9 * _max_roll(picks["sliding-battery"])  # measured 9.9×, just under the study's 10
-
-
-def test_R29_arm_on_slider_rolls_below_1e_4_degree(picks):
-    r = picks["arm-on-slider"]
-    print(f"\nR29 arm-on-slider max|roll| {math.degrees(_max_roll(r)):.3g} deg (study < 1e-4 deg)")
+@pytest.mark.parametrize("config", ["arm-on-slider", "arm-on-slider-3r"])
+def test_zero_torque_arms_on_the_slider_pick_at_round_off(picks, config):
+    """The zero-torque row gives the arm side the payload's moment too, so the UAV's own angular
+    momentum I₀ω changes only by U₂ and the roll stays at round-off (R29, R31)."""
+    r = picks[config]
     assert r.termination == "completed"
-    assert math.degrees(_max_roll(r)) < 1e-4
-    # ours is at round-off: the zero-torque row gives the arm side the payload's moment too, so the
-    # UAV's own angular momentum I₀ω changes only by U₂ (DESIGN §3.6, §3.10 step 5)
     assert _max_roll(r) < ROUND_OFF
-
-
-def test_R30_3r_with_static_battery_and_zero_torque_is_at_round_off(picks):
-    """Study: ≈ 5× the 2R on the slider. Ours: every body but the UAV is in its zero-torque set, so
-    like the 2R on the slider it rolls at round-off (R29) and the ratio is noise."""
-    r = _completed(picks, "sliding-battery-3r")
-    print(f"\nR30 sliding-battery-3r / arm-on-slider: {_max_roll(r) / _max_roll(picks['arm-on-slider']):.3g} "
-          "(study ≈ 5; both at round-off)")
-    assert _max_roll(r) < ROUND_OFF
-
-
-def test_R31_3r_on_slider_is_at_round_off_like_the_2r_on_slider(picks):
-    """Study: best, ≥ 5× lower than the second best. Ours: both arm-on-slider runs are at round-off
-    (3.7e-15 and 7e-18 rad), so their order is numerical noise, not physics (DESIGN §9 D14)."""
-    r3, r2 = picks["arm-on-slider-3r"], picks["arm-on-slider"]
-    print(f"\nR31 arm-on-slider-3r / arm-on-slider: {_max_roll(r3) / _max_roll(r2):.3g} (both at round-off)")
-    assert r3.termination == "completed"
-    assert _max_roll(r3) < ROUND_OFF
-    others = [_max_roll(picks[n]) for n in ("sliding-battery", "dynamic-sliding-battery", "initial-2r")]
-    assert _max_roll(r3) < 1e-6 * min(others)
 
 
 # --- CLI -----------------------------------------------------------------------------------------------

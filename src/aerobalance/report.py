@@ -16,7 +16,7 @@ from pathlib import Path
 
 from ._version import __version__
 from .assumptions import ASSUMPTIONS
-from .claims import CLAIMS, NOT_APPLICABLE, NOT_REPRODUCED, REPRODUCED, StudyRuns
+from .claims import CLAIMS, STATUSES, StudyRuns, counts, counts_sentence, evaluate_all
 from .tables import markdown
 from .tables import text as shown
 
@@ -179,17 +179,12 @@ def validation_section(out: Path, names, progress) -> Section:
 
 
 def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
-    rows, counts = [], {REPRODUCED: 0, NOT_REPRODUCED: 0, NOT_APPLICABLE: 0}
-    for claim in CLAIMS:
-        try:
-            measured, status, reason = claim.evaluate(runs)
-        except KeyError as exc:
-            measured, status, reason = "—", NOT_APPLICABLE, f"needs a study this run skipped ({exc})"
-        counts[status] += 1
-        rows.append([claim.id, f"§{claim.section}", claim.statement, measured, status, reason])
-    text = (f"{counts[REPRODUCED]} reproduced, {counts[NOT_REPRODUCED]} not reproduced, "
-            f"{counts[NOT_APPLICABLE]} not applicable, of {len(CLAIMS)} claims.")
-    return Section("The study's claims", text, [Table(["claim", "study", "statement", "ours", "status", "reason"], rows)]), counts
+    outcomes = evaluate_all(runs)
+    rows = [[claim.id, f"§{claim.section}", claim.text, o.measured, o.status, o.reason]
+            for claim, o in zip(CLAIMS, outcomes.values())]
+    return (Section("The study's claims", counts_sentence(outcomes) + ".",
+                    [Table(["claim", "study", "statement", "ours", "status", "reason"], rows)]),
+            counts(outcomes))
 
 
 def assumptions_section() -> Section:
@@ -218,7 +213,7 @@ def render_html(title: str, sections: list[Section], path: Path) -> None:
             for row in t.rows:
                 cells = []
                 for v in row:
-                    cls = f" class='{v.replace(' ', '-')}'" if v in (REPRODUCED, NOT_REPRODUCED, NOT_APPLICABLE) else ""
+                    cls = f" class='{v.replace(' ', '-')}'" if v in STATUSES else ""
                     cells.append(f"<td{cls}>{html.escape(shown(v))}</td>")
                 parts.append("<tr>" + "".join(cells) + "</tr>")
             parts.append("</table>")

@@ -34,8 +34,10 @@ def study_runs(variants: dict | None = None) -> StudyRuns:
     variants = variants or {}
 
     def runner(name, period):
-        return preset_run(name, period, "variant" if name in variants else "", completed=False,
-                          **variants.get(name, {})).summary
+        return preset_run(
+            name, period, "variant" if name in variants else "", completed=False, **variants.get(name, {})
+        ).summary
+
     return StudyRuns(runner=runner)
 
 
@@ -59,8 +61,10 @@ class RatioTable:
 
     def fixture(self):
         """A module-scoped autouse fixture that prints the table once the module's tests have run."""
+
         @pytest.fixture(scope="module", autouse=True)
         def ratio_table():
             yield
             self.dump()
+
         return ratio_table

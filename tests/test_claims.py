@@ -22,7 +22,7 @@ from study_runs import preset_run, study_runs
 import aerobalance as ab
 from aerobalance import kinematics as kin
 from aerobalance.balancing import CounterweightArm
-from aerobalance.claims import BY_ID, CLAIMS, NOT_REPRODUCED, PERIODS, REPRODUCED, STATUSES, StudyRuns, Outcome
+from aerobalance.claims import BY_ID, CLAIMS, NOT_REPRODUCED, PERIODS, REPRODUCED, STATUSES, Outcome, StudyRuns
 from aerobalance.scenario import Start
 
 GUESS_2R = ab.preset("initial-2r").start.guess  # the 2R presets' elbow-up start
@@ -42,11 +42,14 @@ def test_the_expected_file_lists_every_claim_once_with_a_known_status():
 @pytest.mark.parametrize("claim", CLAIMS, ids=[c.id for c in CLAIMS])
 def test_claim_status(claim, runs):
     outcome = claim.evaluate(runs)
-    print(f"\n{claim.id} (study §{claim.section}) {claim.text}\n  ours: {outcome.measured}\n"
-          f"  {outcome.status}{': ' + outcome.reason if outcome.reason else ''}")
+    print(
+        f"\n{claim.id} (study §{claim.section}) {claim.text}\n  ours: {outcome.measured}\n"
+        f"  {outcome.status}{': ' + outcome.reason if outcome.reason else ''}"
+    )
     assert outcome.status == EXPECTED[claim.id], (
         f"{claim.id} is now '{outcome.status}' (expected '{EXPECTED[claim.id]}'): {outcome.measured}; "
-        f"{outcome.reason} — if the change is meant, edit tests/claim_statuses.toml and say why")
+        f"{outcome.reason} — if the change is meant, edit tests/claim_statuses.toml and say why"
+    )
     assert (outcome.status == REPRODUCED) == (outcome.reason == "")
 
 
@@ -119,8 +122,10 @@ def test_r6_the_drift_follows_the_mean_roll_not_its_peak(period):
 
 
 def _counterweight_start(height):
-    return dict(laws=(CounterweightArm(("cw1", "cw2"), "x", start_height=height),),
-                start=Start(guess=GUESS_2R + (("q3", -0.3), ("q4", -1.5))))
+    return dict(
+        laws=(CounterweightArm(("cw1", "cw2"), "x", start_height=height),),
+        start=Start(guess=GUESS_2R + (("q3", -0.3), ("q4", -1.5))),
+    )
 
 
 @pytest.mark.parametrize("height, status", [(-0.21, REPRODUCED), (-0.15, NOT_REPRODUCED)])

@@ -9,7 +9,6 @@ states what ours does and docs/payload.md gives the cause.
 from __future__ import annotations
 
 import dataclasses
-
 import math
 
 import numpy as np
@@ -17,8 +16,9 @@ import pytest
 from scipy.signal import savgol_filter
 
 import aerobalance as ab
+from aerobalance import cli
+from aerobalance import kinematics as kin
 from aerobalance.balancing import StaticSlider
-from aerobalance import cli, kinematics as kin
 from aerobalance.model import ModelError
 from aerobalance.payload import PICK_CONFIGS, pick_name, run_picks
 from aerobalance.scenario import Payload

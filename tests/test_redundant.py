@@ -16,7 +16,6 @@ from study_runs import RatioTable, preset_run
 import aerobalance as ab
 from aerobalance.scenario import Solver
 
-
 TABLE = RatioTable(width=52)
 record = TABLE.record
 ratio_table = TABLE.fixture()

@@ -75,7 +75,7 @@ def test_claim_table_has_a_row_per_claim_and_a_reason_for_every_not(report):
 def test_every_assumption_is_in_the_report_and_the_docs(report):
     md = (report / "summary.md").read_text()
     docs = (DOCS / "assumptions.md").read_text()
-    for item, default in ASSUMPTIONS:
+    for item, _default in ASSUMPTIONS:
         assert f"| {item} |" in md
         assert item in docs, f"docs/assumptions.md does not list '{item}'"
 

@@ -6,8 +6,10 @@
 """
 
 from ._version import __version__
+from .model import Model
 from .presets import preset, preset_names
+from .results import Result
 from .scenario import Scenario, load, loads
 from .simulate import simulate
 
-__all__ = ["Scenario", "load", "loads", "preset", "preset_names", "simulate", "__version__"]
+__all__ = ["Model", "Result", "Scenario", "load", "loads", "preset", "preset_names", "simulate", "__version__"]

@@ -5,13 +5,22 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from ._version import __version__
 from .model import model_description
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .balancing import ReactionWheel
+    from .model.core import Model
+    from .scenario import Scenario
 
 FORMATS = ("csv", "npz", "mat")
 DYNAMICS_METRICS = ("max_abs_reaction_moment", "max_abs_net_moment")  # need inverse dynamics
@@ -34,16 +43,17 @@ class Result:
         ``completed`` or the cause that ended the run (``singular``, ``crash``, …).
     """
 
-    scenario: object
+    scenario: Scenario
     q0: np.ndarray
     columns: dict[str, np.ndarray]
     termination: str
     detail: str = ""
     condition: float = 1.0
-    summary: dict = field(default_factory=dict)
+    summary: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
-    def from_log(cls, scenario, q0, data, cause, detail_index, cond, dynamics=True):
+    def from_log(cls, scenario: Scenario, q0: np.ndarray, data: np.ndarray, cause: str, detail_index: int,
+                 cond: float, dynamics: bool = True) -> Result:
         """The result of a kernel log (:func:`aerobalance.kernel.run_k`); ``dynamics=False``: the
         run skipped inverse dynamics, so its reaction and torque metrics are None."""
         from .kernel import column_stats_k
@@ -66,7 +76,7 @@ class Result:
         return self.columns["t"]
 
     @property
-    def model(self):
+    def model(self) -> Model:
         return self.scenario.model
 
     def q(self) -> np.ndarray:
@@ -79,12 +89,12 @@ class Result:
         return np.column_stack([self["vx"], self["vy"], self["omega"]] + [self[f"{j}_vel"] for j in m.joint_names])
 
     # --- metrics ----------------------------------------------------------------------------------
-    def compute_summary(self, stats: _ColumnStats, dynamics: bool = True) -> dict:
+    def compute_summary(self, stats: _ColumnStats, dynamics: bool = True) -> dict[str, Any]:
         """The run's metrics from one pass of column statistics (``stats``)."""
         m = self.model
         steps = stats.rows
         ee_rms = math.sqrt(stats.sumsq("ee_error") / steps) if steps else 0.0
-        s = {
+        s: dict[str, Any] = {
             "scenario": self.scenario.name,
             "termination": self.termination,
             "termination_detail": self.detail,
@@ -125,11 +135,12 @@ class Result:
             s["saturated_steps"] = int(stats.sumsq("saturated"))
         for law in self.scenario.laws:
             if law.kind == "reaction-wheel":
-                speed = stats.max_abs(f"{law.joint}_vel")
+                wheel = cast("ReactionWheel", law)
+                speed = stats.max_abs(f"{wheel.joint}_vel")
                 s["wheel_max_speed"] = speed
-                s["wheel_max_acceleration"] = stats.max_abs(f"{law.joint}_acc")
-                s["wheel_speed_limit"] = law.speed_limit
-                s["wheel_speed_excess"] = max(0.0, speed - law.speed_limit)
+                s["wheel_max_acceleration"] = stats.max_abs(f"{wheel.joint}_acc")
+                s["wheel_speed_limit"] = wheel.speed_limit
+                s["wheel_speed_excess"] = max(0.0, speed - wheel.speed_limit)
         if self.scenario.payload is not None:
             after = self.t >= self.scenario.payload.grasp_time
             off = np.nonzero(after & (self["contact_force"] <= 0))[0]
@@ -148,7 +159,7 @@ class Result:
                 f" | ee err max {s['ee_max_error'] * 1e3:.3g} mm | max speed {speeds}")
 
     # --- output -----------------------------------------------------------------------------------
-    def save(self, out_dir, formats=("csv",)) -> Path:
+    def save(self, out_dir: str | Path, formats: Sequence[str] = ("csv",)) -> Path:
         """Write timeseries.(csv|npz|mat), summary.json, scenario.toml and model.json to out_dir."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
@@ -162,7 +173,7 @@ class Result:
                 w.writerow(names)
                 w.writerows(np.column_stack([self.columns[k] for k in names]).tolist())
         if "npz" in formats:
-            np.savez_compressed(out / "timeseries.npz", **self.columns)
+            np.savez_compressed(out / "timeseries.npz", **self.columns)  # type: ignore[arg-type]
         if "mat" in formats:
             from scipy.io import savemat
             savemat(out / "timeseries.mat", {k.replace("-", "_"): v for k, v in self.columns.items()})
@@ -171,13 +182,13 @@ class Result:
         (out / "model.json").write_text(json.dumps(model_description(self.model), indent=2) + "\n")
         return out
 
-    def plot(self, out_dir=None):
+    def plot(self, out_dir: str | Path | None = None) -> list[Figure] | list[Path]:
         """The study's figure set (see :mod:`aerobalance.plotting`); returns the figures or paths."""
         from . import plotting
         return plotting.figure_set(self, out_dir)
 
 
-def log_index(model) -> dict[str, int]:
+def log_index(model: Model) -> dict[str, int]:
     """Result column name → column of the kernel log, in the order the columns are presented."""
     from .kernel import COLUMNS, NCOL
     n = model.n_joints
@@ -195,30 +206,30 @@ def log_index(model) -> dict[str, int]:
 class _ColumnStats:
     """Named access to :func:`aerobalance.kernel.column_stats_k` of a log (zeros for an empty one)."""
 
-    def __init__(self, index: dict[str, int], stats: np.ndarray, rows: int):
+    def __init__(self, index: dict[str, int], stats: np.ndarray, rows: int) -> None:
         self.index, self.stats, self.rows = index, stats, rows
 
     def _get(self, kind: int, name: str) -> float:
         return float(self.stats[kind, self.index[name]]) if self.rows else 0.0
 
-    def min(self, name):
+    def min(self, name: str) -> float:
         return self._get(0, name)
 
-    def max(self, name):
+    def max(self, name: str) -> float:
         return self._get(1, name)
 
-    def sumsq(self, name):
+    def sumsq(self, name: str) -> float:
         return self._get(2, name)
 
-    def peak_after_start(self, name):
+    def peak_after_start(self, name: str) -> float:
         return self._get(3, name)
 
-    def max_abs(self, name, about: float = 0.0) -> float:
+    def max_abs(self, name: str, about: float = 0.0) -> float:
         """max |v − about| over the log (exact: subtraction is monotonic in floating point)."""
         return max(abs(self.max(name) - about), abs(self.min(name) - about)) if self.rows else 0.0
 
 
-def load_timeseries(path) -> dict[str, np.ndarray]:
+def load_timeseries(path: str | Path) -> dict[str, np.ndarray]:
     """Read a timeseries.csv or .npz back into columns."""
     path = Path(path)
     if path.suffix == ".npz":

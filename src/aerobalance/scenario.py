@@ -12,6 +12,7 @@ import json
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import tomli_w
 
@@ -147,7 +148,7 @@ class Scenario:
     ee_point: str = "ee"
     description: str = ""
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not (isinstance(self.dt, (int, float)) and 0 < self.dt <= 0.1):
             raise field_error("dt", "in (0, 0.1] s", self.dt)
         if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
@@ -185,7 +186,7 @@ class Scenario:
     def n_steps(self) -> int:
         return int(round(self.run_duration / self.dt))
 
-    def replace(self, **changes) -> "Scenario":
+    def replace(self, **changes: Any) -> Scenario:
         """A copy with fields changed. A new ``model`` without new ``bodies`` re-derives the body
         sets from the new model (DESIGN §9 D10 defaults), so they never name the old model's bodies."""
         if "model" in changes and "bodies" not in changes:
@@ -193,8 +194,8 @@ class Scenario:
         return replace(self, **changes)
 
     # --- TOML ---------------------------------------------------------------------------------
-    def to_dict(self) -> dict:
-        d = {"name": self.name, "description": self.description, "dt": self.dt, "scheme": self.scheme,
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"name": self.name, "description": self.description, "dt": self.dt, "scheme": self.scheme,
              "tracking_gain": self.tracking_gain, "ee_point": self.ee_point}
         if self.duration is not None:
             d["duration"] = self.duration
@@ -215,7 +216,7 @@ class Scenario:
     def to_toml(self) -> str:
         return tomli_w.dumps(self.to_dict())
 
-    def save(self, path) -> None:
+    def save(self, path: str | Path) -> None:
         Path(path).write_text(self.to_toml())
 
     def hash(self) -> str:
@@ -227,7 +228,7 @@ _SCENARIO_KEYS = {"name", "description", "dt", "duration", "scheme", "tracking_g
                   "trajectory", "controller", "solver", "start", "stops", "bodies", "payload"}
 
 
-def scenario_from_dict(d: dict) -> Scenario:
+def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     """Build a :class:`Scenario` from its TOML table, checking every key."""
     check_keys("scenario", d, _SCENARIO_KEYS)
     if "model" not in d:
@@ -266,7 +267,7 @@ def scenario_from_dict(d: dict) -> Scenario:
     )
 
 
-def load(path) -> Scenario:
+def load(path: str | Path) -> Scenario:
     """Read a scenario TOML file."""
     try:
         d = tomllib.loads(Path(path).read_text())
@@ -307,15 +308,15 @@ def resolved_sets(model: Model, sets: BodySets, point: str) -> BodySets:
 class SetTable:
     """Body sets by name or by explicit tuple, numbered as rows of the kernel's mask matrix."""
 
-    def __init__(self, model: Model, sets: BodySets):
+    def __init__(self, model: Model, sets: BodySets) -> None:
         self.model = model
         self.sets = sets
         self.keys: list[tuple[str, ...]] = []
 
-    def names(self, key) -> tuple[str, ...]:
+    def names(self, key: str | tuple[str, ...]) -> tuple[str, ...]:
         return getattr(self.sets, key) if isinstance(key, str) else tuple(key)
 
-    def index(self, key) -> int:
+    def index(self, key: str | tuple[str, ...]) -> int:
         names = self.names(key)
         if names not in self.keys:
             self.keys.append(names)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields, replace
 from functools import cached_property
+from typing import Any
 
 JOINT_TYPES = ("revolute", "prismatic", "fixed")
 
@@ -25,12 +26,12 @@ class ModelError(ValueError):
     """A model (or scenario) field is out of its allowed range; the message names the field."""
 
 
-def field_error(field_path: str, allowed: str, value) -> ModelError:
+def field_error(field_path: str, allowed: str, value: object) -> ModelError:
     """One-line error naming the field, the allowed range and the value given."""
     return ModelError(f"{field_path}: must be {allowed}, got {value!r}")
 
 
-def _finite(path: str, value) -> float:
+def _finite(path: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise field_error(path, "a number", value)
     if not math.isfinite(value):
@@ -38,20 +39,20 @@ def _finite(path: str, value) -> float:
     return float(value)
 
 
-def _nonnegative(path: str, value) -> float:
+def _nonnegative(path: str, value: object) -> float:
     value = _finite(path, value)
     if value < 0:
         raise field_error(path, ">= 0", value)
     return value
 
 
-def _vec2(path: str, value) -> tuple[float, float]:
+def _vec2(path: str, value: object) -> tuple[float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise field_error(path, "a pair [x, y] in m", value)
     return (_finite(f"{path}[0]", value[0]), _finite(f"{path}[1]", value[1]))
 
 
-def _range(path: str, value) -> tuple[float, float] | None:
+def _range(path: str, value: object) -> tuple[float, float] | None:
     if value is None:
         return None
     lo, hi = _vec2(path, value)
@@ -86,7 +87,7 @@ class Joint:
     position_limits: tuple[float, float] | None = None
     velocity_limit: float | None = None
 
-    def validated(self, path: str) -> "Joint":
+    def validated(self, path: str) -> Joint:
         if self.type not in JOINT_TYPES:
             raise field_error(f"{path}.type", f"one of {', '.join(JOINT_TYPES)}", self.type)
         if self.type != "fixed" and not (isinstance(self.name, str) and self.name):
@@ -164,7 +165,7 @@ class Model:
     points: tuple[Point, ...] = ()
     gravity: float = 9.81
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         base = Base(
             name=self.base.name,
             mass=_positive("model.base.mass", self.base.mass),
@@ -211,7 +212,7 @@ class Model:
     def __hash__(self) -> int:
         return self._hash
 
-    def __getstate__(self):
+    def __getstate__(self) -> dict[str, Any]:
         # str hashes are salted per process: a hash pickled into a worker would disagree with
         # the hash of an equal model built there
         state = self.__dict__.copy()
@@ -232,7 +233,8 @@ class Model:
     @cached_property
     def joint_names(self) -> tuple[str, ...]:
         """Joint coordinate names in ``q_m`` order."""
-        return tuple(b.joint.name for b in self.moving_bodies)
+        # a moving joint always carries its coordinate name (None marks fixed joints only)
+        return tuple(b.joint.name for b in self.moving_bodies)  # type: ignore[misc]
 
     @property
     def n_joints(self) -> int:
@@ -292,17 +294,17 @@ class Model:
                 out.append(b.name)
         return tuple(out[1:])
 
-    def replace(self, **changes) -> "Model":
+    def replace(self, **changes: Any) -> Model:
         return replace(self, **changes)
 
-    def with_body(self, name: str, **changes) -> "Model":
+    def with_body(self, name: str, **changes: Any) -> Model:
         """A copy with one body's fields changed (``joint=...`` replaces the joint)."""
         bodies = tuple(replace(b, **changes) if b.name == name else b for b in self.bodies)
         self.body(name)
         return replace(self, bodies=bodies)
 
 
-def _positive(path: str, value) -> float:
+def _positive(path: str, value: object) -> float:
     value = _finite(path, value)
     if value <= 0:
         raise field_error(path, "> 0", value)

@@ -41,6 +41,17 @@ def study_runs(variants: dict | None = None) -> StudyRuns:
     return StudyRuns(runner=runner)
 
 
+_SHARED: list[StudyRuns] = []
+
+
+def shared_study_runs() -> StudyRuns:
+    """One claims run cache, with every study run, for the whole test session (the claim tests and
+    the generated-documentation test read the same runs)."""
+    if not _SHARED:
+        _SHARED.append(study_runs().run_studies())
+    return _SHARED[0]
+
+
 class RatioTable:
     """Collects (claim, duration, quantity, ours, study) rows and prints them at module end."""
 

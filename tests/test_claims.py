@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from study_runs import preset_run, study_runs
+from study_runs import preset_run, shared_study_runs, study_runs
 
 import aerobalance as ab
 from aerobalance import kinematics as kin
@@ -31,7 +31,7 @@ EXPECTED = tomllib.loads((Path(__file__).parent / "claim_statuses.toml").read_te
 
 @pytest.fixture(scope="module")
 def runs() -> StudyRuns:
-    return study_runs().run_studies()
+    return shared_study_runs()
 
 
 def test_the_expected_file_lists_every_claim_once_with_a_known_status():

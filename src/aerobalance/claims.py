@@ -127,8 +127,20 @@ def _ratios(runs, num, den, metric="roll") -> list[float]:
     return [get(runs, num, p) / max(get(runs, den, p), 1e-300) for p in PERIODS]
 
 
-def _ratio_text(num, den, r, metric="roll", fmt=".3g") -> str:
-    return f"{_METRICS[metric][0]} {num} / {den}: {r[0]:{fmt}}× (19 s), {r[1]:{fmt}}× (10 s)"
+def deg(value: float, fmt: str = ".3g") -> str:
+    """A roll in degrees; below :data:`ROUND_OFF_DEG` its digits are noise, so it reads "round-off"."""
+    return f"round-off (< {ROUND_OFF_DEG:g}°)" if value < ROUND_OFF_DEG else f"{value:{fmt}}°"
+
+
+def _ratio_text(runs, num, den, r, metric="roll", fmt=".3g") -> str:
+    """The ratios at both periods; a roll ratio with a side at round-off shows the two rolls instead."""
+    what, get = _METRICS[metric]
+    parts = []
+    for p, x in zip(PERIODS, r):
+        a, b = get(runs, num, p), get(runs, den, p)
+        noise = metric == "roll" and min(a, b) < ROUND_OFF_DEG
+        parts.append(f"{deg(a)} / {deg(b)} ({p:g} s)" if noise else f"{x:{fmt}}× ({p:g} s)")
+    return f"{what} {num} / {den}: " + ", ".join(parts)
 
 
 def _both(r, fmt=".3g") -> str:
@@ -141,7 +153,7 @@ def _ratio_claim(num, den, holds, reason, metric="roll", fmt=".3g"):
 
     def evaluate(runs, t):
         r = _ratios(runs, num, den, metric)
-        return _verdict(_ratio_text(num, den, r, metric, fmt), holds(r, t), reason(r, t))
+        return _verdict(_ratio_text(runs, num, den, r, metric, fmt), holds(r, t), reason(r, t))
 
     return evaluate
 
@@ -212,7 +224,7 @@ def _r9(runs, t):
     r = _ratios(runs, "pendulum", "reaction-wheel")
     s = runs.summary("reaction-wheel", 10.0)
     measured = (
-        f"{_ratio_text('pendulum', 'reaction-wheel', r)}; wheel (10 s) {s['wheel_max_speed']:.0f} rad/s, "
+        f"{_ratio_text(runs, 'pendulum', 'reaction-wheel', r)}; wheel (10 s) {s['wheel_max_speed']:.0f} rad/s, "
         f"{s['wheel_max_acceleration']:.0f} rad/s²"
     )
     return _verdict(measured, _at_least(r, t), _short_of("the ratio depends on the assumed wheel inertia")(r, t))
@@ -223,7 +235,7 @@ def _r10(runs, t):
     s = runs.summary("arm-on-slider", 10.0)
     over = s["joints_over_speed_limit"] + s["joints_over_position_limit"]
     return _verdict(
-        f"lowest roll: {lowest[0]} (19 s), {lowest[1]} (10 s); arm-on-slider {s['max_abs_roll_deg']:.2g}° "
+        f"lowest roll: {lowest[0]} (19 s), {lowest[1]} (10 s); arm-on-slider {deg(s['max_abs_roll_deg'])} "
         f"at 10 s, over limits: {over or 'none'}",
         all(w == "arm-on-slider" for w in lowest) and not over,
         f"lowest roll: {lowest[0]} (19 s), {lowest[1]} (10 s); joints over limits: {over or 'none'}",
@@ -235,7 +247,7 @@ def _r11(runs, t):
     floor = max(runs.roll("arm-on-slider", p) for p in PERIODS) < ROUND_OFF_DEG
     note = "; arm-on-slider's roll is round-off, so the ratio only bounds the order from below" if floor else ""
     return _verdict(
-        _ratio_text("dynamic-sliding-battery", "arm-on-slider", r, fmt=".2g") + note,
+        _ratio_text(runs, "dynamic-sliding-battery", "arm-on-slider", r, fmt=".2g") + note,
         _at_least(r, t),
         _short_of("below two orders of magnitude")(r, t),
     )
@@ -459,9 +471,10 @@ def _r22(runs, t):
     r = _ratios(runs, "arm-on-slider-3r", "arm-on-slider", "dx")
     rolls = [runs.roll(n, p) for n in ("arm-on-slider-3r", "arm-on-slider") for p in PERIODS]
     return _verdict(
-        _ratio_text("arm-on-slider-3r", "arm-on-slider", r, "dx", ".2f") + f"; max |roll| {max(rolls):.2g}° at most",
+        _ratio_text(runs, "arm-on-slider-3r", "arm-on-slider", r, "dx", ".2f")
+        + f"; max |roll| {deg(max(rolls))} at most",
         _within(r, t) and max(rolls) < ROUND_OFF_DEG,
-        f"dx ratios {_both(r, '.2f')}, rolls up to {max(rolls):.2g}°",
+        f"dx ratios {_both(r, '.2f')}, rolls up to {deg(max(rolls))}",
     )
 
 
@@ -545,33 +558,34 @@ def _r28(runs, t):
 def _r29(runs, t):
     s = _pick(runs, "arm-on-slider")
     return _verdict(
-        f"pick/arm-on-slider max |roll| {s['max_abs_roll_deg']:.2g}°",
+        f"pick/arm-on-slider max |roll| {deg(s['max_abs_roll_deg'])}",
         s["max_abs_roll_deg"] < t["below_deg"] and s["termination"] == "completed",
-        f"pick/arm-on-slider {s['termination']}, max |roll| {s['max_abs_roll_deg']:.2g}°",
+        f"pick/arm-on-slider {s['termination']}, max |roll| {deg(s['max_abs_roll_deg'])}",
     )
 
 
 def _r30(runs, t):
     s, ref = _pick(runs, "sliding-battery-3r"), _pick(runs, "arm-on-slider")
-    r = s["max_abs_roll_deg"] / max(ref["max_abs_roll_deg"], 1e-300)
-    measured = f"3R battery / arm-on-slider {r:.3g}× (pick/sliding-battery-3r {_ended(s)})"
+    roll, ref_roll = s["max_abs_roll_deg"], ref["max_abs_roll_deg"]
+    measured = f"pick/sliding-battery-3r {deg(roll)} ({_ended(s)}), pick/arm-on-slider {deg(ref_roll)}" + (
+        f": {roll / ref_roll:.3g}×" if min(roll, ref_roll) >= ROUND_OFF_DEG else ""
+    )
     if s["termination"] != "completed":
         return Outcome(
             measured,
             NOT_REPRODUCED,
-            f"pick/sliding-battery-3r ends {_ended(s)}: its zero-torque arm side must store part of the "
-            f"payload's angular impulse (docs/payload.md); up to then it rolls "
-            f"{s['max_abs_roll_deg']:.2g}°"
-            + (", round-off like arm-on-slider" if s["max_abs_roll_deg"] < ROUND_OFF_DEG else ""),
+            f"pick/sliding-battery-3r ends {_ended(s)}: its zero-torque arm side must store part of "
+            "the payload's angular impulse (docs/payload.md)",
         )
-    return _verdict(measured, t["low"] < r < t["high"], f"the ratio is {r:.3g}×, not about 5×")
+    ok = min(roll, ref_roll) >= ROUND_OFF_DEG and t["low"] < roll / ref_roll < t["high"]
+    return _verdict(measured, ok, "the rolls are at round-off or their ratio is not about 5×")
 
 
 def _r31(runs, t):
     best = _pick(runs, "arm-on-slider-3r")["max_abs_roll_deg"]
     other = _pick(runs, "arm-on-slider")["max_abs_roll_deg"]
     return _verdict(
-        f"arm-on-slider-3r {best:.2g}° vs arm-on-slider {other:.2g}°",
+        f"arm-on-slider-3r {deg(best)} vs arm-on-slider {deg(other)}",
         best * t["at_least"] <= other and other > ROUND_OFF_DEG,
         f"both rolls are below {ROUND_OFF_DEG:g}°, round-off of our discrete scheme (exact zero "
         "torque): their order is numerical noise",

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from ._version import __version__
 from .assumptions import ASSUMPTIONS
-from .claims import CLAIMS, STATUSES, StudyRuns, counts, counts_sentence, evaluate_all
+from .claims import CLAIMS, ROUND_OFF_DEG, STATUSES, StudyRuns, counts, counts_sentence, evaluate_all
 from .tables import markdown
 from .tables import text as shown
 
@@ -44,13 +44,18 @@ CHAPTERS = (
 PERIODS = (19.0, 10.0)
 
 
+def roll_cell(deg: float) -> str | float:
+    """A max |roll| (°) for a table: below ROUND_OFF_DEG it is round-off, whose digits are noise."""
+    return f"round-off (< {ROUND_OFF_DEG:g})" if deg < ROUND_OFF_DEG else deg
+
+
 def metrics_table(runs: StudyRuns, names, periods) -> Table:
     rows = []
     for name in names:
         for p in periods:
             s = runs.summary(name, p)
             speed = max(s["max_joint_speed"].values())
-            rows.append([name, f"{p:g}", s["max_abs_roll_deg"], s["max_abs_dx"] * 1e3, s["max_abs_dy"] * 1e3,
+            rows.append([name, f"{p:g}", roll_cell(s["max_abs_roll_deg"]), s["max_abs_dx"] * 1e3, s["max_abs_dy"] * 1e3,
                          s["ee_max_error"] * 1e3, speed,
                          s["termination"] + (f" at {s['simulated_time']:.2f} s" if s["termination"] != "completed" else "")])
     return Table(["preset", "T (s)", "max |roll| (°)", "max |Δx| (mm)", "max |Δy| (mm)", "EE max error (mm)",
@@ -244,32 +249,36 @@ def render_markdown(title: str, sections: list[Section], path: Path) -> None:
 _FIGURES_ON_PAGE = ("uam", "roll", "translation", "joints", "joint_velocities", "controls", "moments", "wheel")
 
 
-def configuration_pages(docs_dir, names=None) -> list[Path]:
-    """One documentation page per preset (model, laws, metrics, figures): docs/configurations/."""
+def configuration_pages(docs_dir, names=None, runs: StudyRuns | None = None, figures: bool = True,
+                        write: bool = True) -> dict[Path, str]:
+    """One documentation page per preset (model, laws, metrics, figures): docs/configurations/.
+
+    ``runs`` caches the runs (a fresh :class:`StudyRuns` by default); ``figures`` redraws each
+    preset's 19 s figure set into docs/figures/<preset>/ (else the page lists the figures already
+    there); ``write=False`` returns the pages' text without writing them. Returns {path: text}.
+    """
     from .model import model_description
     from .presets import preset, preset_names
     from .simulate import simulate
     docs = Path(docs_dir)
-    pages = []
+    runs = runs if runs is not None else StudyRuns()
+    pages = {}
     for name in names or [n for n in preset_names() if not n.startswith("pick/")]:
         scenario = preset(name)
         slug = name.replace("/", "-")
         fig_dir = docs / "figures" / slug
-        runs = StudyRuns()
-        figures = []
-        for p in PERIODS:
-            result = simulate(preset(name, duration=p))
-            runs.summaries[(name, p)] = result.summary
-            if p == PERIODS[0]:
-                figures = [Path(x) for x in result.plot(fig_dir)]
+        if figures:
+            paths = [Path(x) for x in simulate(preset(name, duration=PERIODS[0])).plot(fig_dir)]
+        else:
+            paths = sorted(fig_dir.glob("*.png"))
         model = model_description(scenario.model)
         lines = [f"# {name}", "", scenario.description, "",
                  f"Preset: `aerobalance run {name} --duration 19` (or `--duration 10`). "
                  f"Solver: {scenario.solver.method}. Laws: "
                  + (", ".join(f"`{law.kind}`" for law in scenario.laws) or "none (end-effector rows only)") + ".",
-                 "", "Body sets (DESIGN §9 D10): " + "; ".join(f"{k} = {', '.join(getattr(scenario.bodies, k))}"
-                                                            for k in ("cog", "torque", "zrt")) + ".", "",
-                 "## Model", "", "| body | parent | joint | coordinate | mass (kg) | inertia (kg·m²) | CoG (m) |",
+                 "", "Body sets ([design: the body sets](../design.md#the-body-sets)): "
+                 + "; ".join(f"{k} = {', '.join(getattr(scenario.bodies, k))}" for k in ("cog", "torque", "zrt")) + ".",
+                 "", "## Model", "", "| body | parent | joint | coordinate | mass (kg) | inertia (kg·m²) | CoG (m) |",
                  "|---|---|---|---|---|---|---|", f"| {scenario.model.base.name} | — | base | x, y, roll | "
                  f"{scenario.model.base.mass} | {scenario.model.base.inertia} | (0, 0) |"]
         for bname, b in model["bodies"].items():
@@ -278,12 +287,12 @@ def configuration_pages(docs_dir, names=None) -> list[Path]:
         lines += ["", "## Results (both figure-eights)", ""] + markdown_table(metrics_table(runs, [name], PERIODS))
         lines += ["## Figures (19 s figure-eight)", ""]
         order = {stem: i for i, stem in enumerate(_FIGURES_ON_PAGE)}
-        for f in sorted(figures, key=lambda f: order.get(f.stem, 99)):
+        for f in sorted(paths, key=lambda f: order.get(f.stem, 99)):
             lines.append(f"![{f.stem}](../figures/{slug}/{f.name})")
-        page = docs / "configurations" / f"{slug}.md"
-        page.parent.mkdir(parents=True, exist_ok=True)
-        page.write_text("\n".join(lines) + "\n")
-        pages.append(page)
+        pages[docs / "configurations" / f"{slug}.md"] = "\n".join(lines) + "\n"
+    if write:
+        from .documentation import write as write_pages
+        write_pages(pages)
     return pages
 
 

@@ -1,4 +1,4 @@
-"""What makes the redundant 3R presets feasible (DESIGN §9 D9, issue 5): a small systematic study.
+"""What makes the redundant 3R presets feasible (docs/design.md: 3R feasibility, issue 5): a small systematic study.
 
 With the zero-reaction-torque row (study §3.2, §4.1–4.2) the 3R arm's self-motion is not fixed by the
 end-effector rows; the row decides it, and it can drive the arm into a configuration where the task
@@ -60,7 +60,7 @@ def arm_geometry(model):
 def branch_guess(model, q1, sign, ee=(0.15, -0.30)):
     """Joints q2, q3 (rad) that put the end-effector at ``ee`` with q1 fixed; elbow q3 sign ``sign``."""
     l, _ = arm_geometry(model)
-    a = q1 - math.pi / 2  # joint 1 hangs down at q1 = 0 (DESIGN §4)
+    a = q1 - math.pi / 2  # joint 1 hangs down at q1 = 0 (docs/assumptions.md)
     d = np.asarray(ee) - l[0] * np.array([math.cos(a), math.sin(a)])
     c3 = (d @ d - l[1] ** 2 - l[2] ** 2) / (2 * l[1] * l[2])
     if abs(c3) > 1:

@@ -1,7 +1,7 @@
 """Tests of the core simulator (issue 2): conservation, hover, rest, ``initial-2r``, round trips,
 bad inputs, early ends and the CLI.
 
-Figures quoted in comments were measured with this file's own runs (Δt = 1 ms, the DESIGN §4
+Figures quoted in comments were measured with this file's own runs (Δt = 1 ms, the docs/assumptions.md
 defaults); every tolerance says where it comes from. Agreement with Pinocchio/MuJoCo and the
 finite-difference checks of the Jacobians and of H live in ``test_crosscheck.py``.
 """
@@ -44,7 +44,7 @@ def _run_with(scenario, **compiled_changes) -> Result:
     return Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond)
 
 
-# --- momentum conservation and the system CoG (DESIGN §3.3, §8) ------------------------------------
+# --- momentum conservation and the system CoG (study eqs 2.2.10–2.2.14) ---------------------------------------
 
 ZERO = PID(0.0, 0.0, 0.0)
 
@@ -104,7 +104,7 @@ def test_system_cog_does_not_move_and_drift_is_first_order(free_flight):
     assert 1.9 <= d1 / d2 <= 2.1
 
 
-# --- hover and rest (DESIGN §9 D3) ---------------------------------------------------------------
+# --- hover and rest (docs/design.md: equilibrium start) ---------------------------------------------------------------
 
 
 def test_hover_balanced_arm_still_holds_altitude_and_roll():
@@ -137,7 +137,7 @@ def test_hover_recovers_from_a_roll_perturbation():
 
 @pytest.mark.parametrize("name", ab.preset_names())
 def test_every_preset_is_at_rest_from_its_first_step(name):
-    """DESIGN §9 D3: with the end-effector held, roll ≡ 0 and the UAV still to round-off; a wrong
+    """docs/design.md: equilibrium start: with the end-effector held, roll ≡ 0 and the UAV still to round-off; a wrong
     lagged start value shows up as 1e-5 to 2e-3 rad. Worst measured: 6.4e-14 m (arm-on-slider-3r)."""
     r = ab.simulate(ab.preset(name, trajectory=Hold(3.0)))
     assert r.termination == "completed"
@@ -157,8 +157,8 @@ def test_initial_2r_starts_in_equilibrium():
     assert np.all(q0[:3] == 0.0)
     np.testing.assert_allclose(kin.point_position(model, q0, ee.body, ee.position) - q0[:2], (0.15, -0.30),
                                rtol=0, atol=1e-12)
-    assert q0[3 + model.joint_index("q2")] > 0  # the elbow branch of DESIGN §4
-    # the roll integrator carries the arm's gravity moment about the UAV CoG (DESIGN §9 D3)
+    assert q0[3 + model.joint_index("q2")] > 0  # the elbow branch of docs/assumptions.md
+    # the roll integrator carries the arm's gravity moment about the UAV CoG (docs/design.md: equilibrium start)
     gravity_moment = -(kin.system_cog(model, q0)[0] - q0[0]) * model.total_mass * model.gravity
     assert abs(gravity_moment) > 1e-3  # the 2R arm's CoG is not exactly under the UAV
     r = ab.simulate(s.replace(duration=0.01))
@@ -295,7 +295,7 @@ def test_crash_ends_the_run_with_its_data():
 
 
 def test_singular_ends_the_run_with_its_condition_number():
-    """DESIGN §9 D9: ``initial-3r`` with the full zero-torque row from its square start (the preset
+    """docs/design.md: 3R feasibility: ``initial-3r`` with the full zero-torque row from its square start (the preset
     before issue 5) on the 10 s figure-eight drifts into a singular arm (measured: stop at 1.726 s,
     condition estimate 3.2e6 > the limit). Rows up to the last solvable step are kept; the step
     whose matrix was singular is not logged."""

@@ -363,7 +363,7 @@ def test_momentum_matrix(case):
         assert_close(H, np.vstack([Ag[0], Ag[1], KB]), what="H vs pin centroidal map")
         assert_close(Ag[2:5], np.zeros((3, q.size)), what="centroidal map planarity")
         assert_close(kinematics.momentum(model, q, qd), H @ qd, what="momentum()")
-        # a body set (DESIGN §3.6): the arm side, and every subtree
+        # a body set (study §3.2): the arm side, and every subtree
         sets = [[b.name for b in model.bodies]] + [model.subtree(b.name) for b in model.bodies]
         for names in sets:
             assert_close(kinematics.momentum_matrix(model, q, names),
@@ -483,7 +483,7 @@ def test_reactions(case):
 
 @pytest.mark.parametrize("case", CASES)
 def test_base_wrench_is_momentum_rate(case):
-    """DESIGN §3.3 against RNEA: base = (Ṗ_x, Ṗ_y + M g, K̇_B + v_B × P + M g d_x).
+    """study eqs 2.2.10–2.2.14 against RNEA: base = (Ṗ_x, Ṗ_y + M g, K̇_B + v_B × P + M g d_x).
 
     K about the moving point r_B changes by the applied moment minus v_B × P; d = r_G − r_B.
     L̇ by central differences along q(t) = q + t q̇ + t²/2 q̈, q̇(t) = q̇ + t q̈.

@@ -51,7 +51,7 @@ def test_check_mode_reports_a_stale_page(tmp_path, capsys):
 
 
 # the words are split so that this file does not cite them itself
-CITATION = re.compile(r"\b(" + "DESIGN" + r"|[Dd]i" + r"gest)\b")
+CITATION = re.compile(r"\b(" + "DES" + "IGN" + r"|[Dd]i" + r"gest)\b")
 
 
 def test_no_page_or_source_cites_the_design_file_or_a_reference_digest():

@@ -1,13 +1,14 @@
-"""Dynamic balancing (issue 4; DESIGN §3.6–3.7, §9 D7, D10, D14; thesis §3.1–3.3): the laws' physics.
+"""Dynamic balancing (issue 4; study §3.1–3.3; docs/design.md: lagged start values, body sets, small residuals):
+the laws' physics.
 
 - the logged reaction moment T is the rate of the arm's angular momentum about the moving UAV CoG,
   less gravity (finite differences along a run, first order in Δt);
 - the arm on the sliding battery exerts no moment on the UAV beyond the discretisation error;
 - the wheel and the dynamic battery leave a net moment that is a small fraction of T;
 - each law is exact at rest from its first step; the dynamic battery's sign and frequency;
-- the body sets of D10 are explicit and matter; the wheel's speed limit is reported.
+- the body sets (docs/design.md) are explicit and matter; the wheel's speed limit is reported.
 
-Figures in comments were measured with these runs (Δt = 1 ms unless said, DESIGN §4 defaults).
+Figures in comments were measured with these runs (Δt = 1 ms unless said, docs/assumptions.md defaults).
 Sign conventions: ``reaction_moment`` is the moment the ``torque`` bodies (the arm links) exert
 on the UAV about its CoG, ``net_moment`` that of every non-UAV body (RNEA with backward-difference
 accelerations, zero at k = 0), ``uav_momentum`` is I₀ω.
@@ -50,7 +51,7 @@ def momentum_balance_residual(result, with_transport=True, stride=5e-3):
     """max |T_k − [τ_grav,k − (K_k − K_{k−1})/Δt − v_B,k × P_k]| over steps ``stride`` s apart.
 
     About the moving pole r_B the arm's angular momentum obeys dK/dt = τ_grav + τ_UAV→arm −
-    v_B × P (DESIGN §3.3, §3.7) with τ_UAV→arm = −T. The kernel's T uses backward-difference
+    v_B × P (study eqs 2.2.10–2.2.14, §3.1, §3.3) with τ_UAV→arm = −T. The kernel's T uses backward-difference
     accelerations at q_k, so the backward difference of K matches it to O(Δt).
     """
     model, arm = result.model, result.scenario.bodies.torque
@@ -109,7 +110,7 @@ def test_arm_on_slider_uav_momentum_changes_only_by_u2(duration):
     assert own_momentum_residual(run("sliding-battery", duration)) > 1e-3
 
 
-# --- wheel and dynamic battery: net moment a small fraction of T (DESIGN §3.7) -----------------
+# --- wheel and dynamic battery: net moment a small fraction of T (study §3.1, §3.3) -----------------
 
 
 @pytest.mark.parametrize("duration", DURATIONS)
@@ -117,14 +118,14 @@ def test_arm_on_slider_uav_momentum_changes_only_by_u2(duration):
 def test_counter_moment_cancels_the_arm_moment(name, duration):
     r = run(name, duration)
     # k = 0 is left out: accelerations are zero there by convention, so the wheel's logged net
-    # moment is the static T (0.078 N·m) although the wheel only starts turning at k = 1 (D7)
+    # moment is the static T (0.078 N·m) although the wheel only starts turning at k = 1 (lagged start values)
     net = np.abs(r["net_moment"][1:]).max()
     own = np.abs(r["reaction_moment"]).max()
     # wheel 8.2e-4 (19 s), 2.0e-3 (10 s); battery 7.4e-4, 1.6e-3 of max|T|
     assert net < 3e-3 * own
 
 
-# --- exact at rest from the first step (DESIGN §9 D3, D7) --------------------------------------
+# --- exact at rest from the first step (docs/design.md: equilibrium start, lagged start values) --------------------
 
 
 @pytest.mark.parametrize("name", LAW_PRESETS)
@@ -135,7 +136,7 @@ def test_every_law_is_exact_at_rest_from_its_first_step(name):
     assert np.abs(r["omega"]).max() < ROUND_OFF
 
 
-# --- the dynamic battery's sign and frequency (DESIGN §3.7) ------------------------------------
+# --- the dynamic battery's sign and frequency (study §3.1, §3.3) ------------------------------------
 
 
 @pytest.mark.parametrize("duration", DURATIONS)
@@ -219,7 +220,7 @@ def test_dynamic_battery_near_the_cog_needs_a_finer_step():
     assert vibration_growth(2.5e-4) < 5
 
 
-# --- the body sets of DESIGN §9 D10 -------------------------------------------------------------
+# --- the body sets of docs/design.md: body sets -------------------------------------------------------------
 
 
 @pytest.mark.parametrize("name", preset_names())

@@ -1,7 +1,7 @@
-"""Load picking (study §5, DESIGN §3.8; issue 7): trajectory, contact, payload force, momentum
+"""Load picking (study §5, study §5.1; issue 7): trajectory, contact, payload force, momentum
 bookkeeping, and the study's comparisons R25–R31 as direction-of-effect tests.
 
-Measured values quoted in comments come from these runs (Δt = 1 ms, DESIGN §4 defaults, the
+Measured values quoted in comments come from these runs (Δt = 1 ms, docs/assumptions.md defaults, the
 ``pick/<config>`` presets); ``-s`` prints the ratios. Where ours departs from the study the test
 states what ours does and docs/payload.md gives the cause.
 """
@@ -155,7 +155,7 @@ def test_payload_force_is_weight_minus_inertia_plus_contact(picks):
 
 @pytest.mark.parametrize("name, gravity", [("arm-on-slider", True), ("initial-3r", False)])
 def test_zero_torque_target_takes_the_payload_moment_only_with_its_gravity_term(picks, name, gravity):
-    """DESIGN §3.6 with the payload (§3.8): per step, K_arm,k+1 − K_arm,k = Δt [τ_k − (v_B × P_arm)_k]
+    """study §3.2 with the payload (§3.8): per step, K_arm,k+1 − K_arm,k = Δt [τ_k − (v_B × P_arm)_k]
     with τ the arm side's gravity moment plus the payload's moment about r_B; with the gravity-free
     row (initial-3r) neither: the payload's load, like the arm's weight, is left to the UAV. (Before
     that choice, a kernel fix of issue 7, initial-3r's arm had to store the payload's angular impulse
@@ -183,7 +183,7 @@ def test_zero_torque_target_takes_the_payload_moment_only_with_its_gravity_term(
     assert np.abs(swapped).max() > 1e-4    # Δt × the payload's moment (up to ~1 N·m)
 
 
-# --- momentum bookkeeping (DESIGN §3.3) ---------------------------------------------------------------
+# --- momentum bookkeeping (study eqs 2.2.10–2.2.14) ---------------------------------------------------------------
 
 
 def _momentum_residual(r, payload=True):

@@ -1,4 +1,4 @@
-"""The task-stack solvers (DESIGN §3.4; study §4.1, §4.3) and the stop on singular stacks (DESIGN §9).
+"""The task-stack solvers (study §4.1, §4.3) and the stop on singular stacks (docs/design.md).
 
 ``kernel.solve_stack_k`` is called directly on random numpy problems (sizes of the presets: 2–3
 rows, 3–4 joints) and through scenarios. Tolerances: the solves are Gauss–Jordan on at most 4 × 4
@@ -52,7 +52,7 @@ def test_exact_solves_square_rows_and_reports_the_1_norm_condition():
         A, b = rng.normal(size=(n, n)), rng.normal(size=n)
         qd, cond = solve(A, b, EXACT)
         assert residual_ok(A, b, qd)
-        # the estimate is ‖A‖₁‖A⁻¹‖₁ exactly (DESIGN §9 D16: cheap, no SVD)
+        # the estimate is ‖A‖₁‖A⁻¹‖₁ exactly (docs/design.md: speed: cheap, no SVD)
         assert cond == pytest.approx(np.linalg.cond(A, 1), rel=1e-9)
 
 

@@ -5,7 +5,7 @@ its 10 s figure-eight (the picking presets their own 20 s path, with the payload
 replays the joint motion with the UAV under the same PID law, and UAV x, y and roll must agree:
 
 * max |Δroll| ≤ 2 % of our peak |roll|, or ≤ 1e-4 rad · Δt/1 ms where the roll itself is that
-  small (DESIGN §9 D14: there the difference is our first-order scheme's O(Δt) error, and it
+  small (docs/design.md: small residuals: there the difference is our first-order scheme's O(Δt) error, and it
   halves with Δt, see ``test_difference_is_first_order_in_dt``); the translation likewise (m);
 * the replay's joint tracking error ≤ 1e-6 rad or m.
 
@@ -39,7 +39,7 @@ from aerobalance.validation import replay as rp
 
 TIMESTEP = 5e-4   # s, MuJoCo RK4 step of the tests (see the module docstring)
 SHARE = 0.02      # of our peak (issue 8)
-FLOOR = 1e-4      # rad or m at Δt = 1 ms, scaled by Δt (DESIGN §9 D14)
+FLOOR = 1e-4      # rad or m at Δt = 1 ms, scaled by Δt (docs/design.md: small residuals)
 TRACKING = 1e-6   # rad or m (issue 8)
 COND = 1e4        # task-matrix condition up to which a run is compared
 ACC = 1e3         # rad/s² or m/s²: joint acceleration up to which a run is compared
@@ -93,7 +93,7 @@ def test_unresolved_part_does_not_validate():
     """Past the window a run that blows up fails its replay, so the window is needed.
 
     The 3R arm on the study's full zero-torque row from the square start reaches a singular
-    configuration at 1.7 s of the 10 s figure-eight (DESIGN §9 D9); with the ``singular`` stop
+    configuration at 1.7 s of the 10 s figure-eight (docs/design.md: 3R feasibility); with the ``singular`` stop
     off it goes on, joints at thousands of rad/s, and MuJoCo's replay leaves ours."""
     scenario = preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), solver=Solver(),
                       start=Start(guess=(("q1", 0.3), ("q2", 0.8), ("q3", 0.5))),
@@ -109,7 +109,7 @@ def test_unresolved_part_does_not_validate():
 
 @pytest.mark.parametrize("name", ["initial-2r", "reaction-wheel", "arm-on-slider"])
 def test_difference_is_first_order_in_dt(name):
-    """DESIGN §9 D14: halving our Δt halves the difference (first order), for x, y and roll.
+    """docs/design.md: small residuals: halving our Δt halves the difference (first order), for x, y and roll.
 
     reaction-wheel and arm-on-slider are the presets whose roll is at the scheme's error level."""
     diffs = []
@@ -137,7 +137,7 @@ def test_payload_force_enters_the_replay():
 
 def test_held_arm_stays_level():
     """The arm held at its balanced start: MuJoCo's UAV stays level, because the replay preloads
-    the roll integrator as our run does (DESIGN §9 D3; for initial-2r it holds the arm's static
+    the roll integrator as our run does (docs/design.md: equilibrium start; for initial-2r it holds the arm's static
     gravity moment, 0.078 N·m) and starts at rest."""
     r = simulate(preset("initial-2r").replace(duration=0.5))
     cols = dict(r.columns)

@@ -23,9 +23,9 @@ from aerobalance.simulate import compile_scenario, solve_start
 from aerobalance.workspace import compile_lines, polygon_area, scan, workspace_stops
 
 STUDY_PAIR = ("arm-on-slider", "dynamic-sliding-battery")
-L = 0.25                          # m, both links of the 2R preset arm (DESIGN §4)
-Q1_MAX, Q2_MAX = math.pi / 2, math.radians(140)   # DESIGN §4 limits
-VLIM = 2.0                        # rad/s, DESIGN §4
+L = 0.25                          # m, both links of the 2R preset arm (docs/assumptions.md)
+Q1_MAX, Q2_MAX = math.pi / 2, math.radians(140)   # docs/assumptions.md limits
+VLIM = 2.0                        # rad/s, docs/assumptions.md
 
 
 # --- the line profile -------------------------------------------------------------------------------
@@ -35,7 +35,7 @@ def test_line_profile_matches_the_pulse_and_its_integrals():
     t = np.linspace(0.0, 5.0, 50001)
     pos, vel, acc = line.sample(t)
     u = np.array([math.cos(math.radians(30)), math.sin(math.radians(30))])
-    a = np.where(t < 2.0, 6 * 0.1 * t * (2.0 - t) / 2.0**3, 0.0)   # study §3.4, DESIGN §4
+    a = np.where(t < 2.0, 6 * 0.1 * t * (2.0 - t) / 2.0**3, 0.0)   # study §3.4, docs/assumptions.md
     np.testing.assert_allclose(acc, np.outer(a, u), atol=1e-15)
     h = t[1] - t[0]
     # central differences: velocity is the derivative of position, acceleration of velocity
@@ -49,7 +49,7 @@ def test_line_profile_matches_the_pulse_and_its_integrals():
 
 def test_slow_and_fast_profiles_twice_the_speed_in_half_the_time():
     slow, fast = Line.slow(), Line.fast()
-    assert (slow.speed, slow.accel_time) == (0.10, 2.0)                     # DESIGN §4
+    assert (slow.speed, slow.accel_time) == (0.10, 2.0)                     # docs/assumptions.md
     assert (fast.speed, fast.accel_time) == (2 * slow.speed, slow.accel_time / 2)  # study §3.4
     assert trajectory_from_dict(Line.fast(42.0, time=7.0).to_dict()) == Line.fast(42.0, time=7.0)
 
@@ -62,7 +62,7 @@ def test_line_validation_names_the_field(field, value):
 
 
 def test_preset_joint_limits_are_design_values():
-    """DESIGN §4 workspace limits, as the preset models carry them."""
+    """docs/assumptions.md workspace limits, as the preset models carry them."""
     for name in STUDY_PAIR:
         joints = {b.joint.name: b.joint for b in preset(name).model.moving_bodies}
         assert joints["q1"].position_limits == pytest.approx((-Q1_MAX, Q1_MAX))

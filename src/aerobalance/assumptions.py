@@ -1,4 +1,4 @@
-"""Every number the study does not give, as data (DESIGN §4); the report lists them all and
+"""Every number the study does not give, as data (docs/assumptions.md); the report lists them all and
 ``tests/test_report.py`` checks that docs/assumptions.md names each one."""
 
 ASSUMPTIONS: tuple[tuple[str, str], ...] = (

@@ -31,7 +31,7 @@ COLUMNS = (
 
 
 def arm_joints(scenario) -> tuple[str, ...]:
-    """Joints that move the arm's links (the ``cog`` body set, DESIGN §9 D10)."""
+    """Joints that move the arm's links (the ``cog`` body set, docs/design.md: body sets)."""
     arm = set(scenario.bodies.cog)
     return tuple(b.joint.name for b in scenario.model.moving_bodies if b.name in arm)
 

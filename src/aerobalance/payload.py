@@ -1,4 +1,4 @@
-"""Payload picking (study §5; DESIGN §3.8): the ``pick/<configuration>`` presets.
+"""Payload picking (study §5.1–5.3): the ``pick/<configuration>`` presets.
 
 The payload itself is scenario data (:class:`aerobalance.scenario.Payload`: mass, contact
 stiffness, grasp time) and its force is computed inside the compiled loop

@@ -193,7 +193,8 @@ def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
 
 
 def assumptions_section() -> Section:
-    return Section("Assumptions", "What the study does not give (DESIGN §4); all overridable in a scenario file.",
+    return Section("Assumptions", "What the study does not give (docs/assumptions.md); all overridable in a "
+                   "scenario file.",
                    [Table(["item", "default"], [list(a) for a in ASSUMPTIONS])])
 
 

@@ -114,7 +114,7 @@ class Result:
             "max_abs_U2": stats.max_abs("U2"),
             "max_abs_reaction_moment": stats.max_abs("reaction_moment") if dynamics else None,
             # from step 1: step 0 has zero accelerations by convention, so a law lagged by one
-            # step (the wheel, DESIGN §9 D7) shows the static moment there once
+            # step (the wheel, docs/design.md: lagged start values) shows the static moment there once
             "max_abs_net_moment": stats.peak_after_start("net_moment") if dynamics else None,
             "max_condition": stats.max_abs("cond"),
             "max_joint_speed": {j: stats.max_abs(f"{j}_vel") for j in m.joint_names},

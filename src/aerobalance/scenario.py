@@ -1,4 +1,4 @@
-"""Scenario: model + balancing laws + trajectory + controller + solver + options (DESIGN §6).
+"""Scenario: model + balancing laws + trajectory + controller + solver + options (docs/design.md).
 
 Frozen data with a strict TOML round trip: every key is known, every error names its field.
 A scenario written by a run (``scenario.toml``) runs again to the same time series, bit for bit.
@@ -33,7 +33,7 @@ class PID:
 
 @dataclass(frozen=True)
 class Controller:
-    """UAV control (DESIGN §3.9, study Table 1.2): altitude → U1, roll → U2; x uncontrolled.
+    """UAV control (study §1.2.3, study Table 1.2): altitude → U1, roll → U2; x uncontrolled.
 
     ``feedforward`` adds the hover thrust M g (total mass, payload excluded) to U1; the study
     does not write it, but without it the UAM falls at t = 0.
@@ -47,13 +47,13 @@ class Controller:
 SOLVERS = ("exact", "weighted-min-norm", "damped-least-squares")
 # 'euler': the study's explicit first-order scheme (forces at q_k, positions from q̇_k);
 # 'symplectic': the position-dependent gravity moments taken at q_{k+1}, so undamped modes
-# (the arm on the slider's 3.4 Hz one) neither grow nor decay (DESIGN §9 D14, docs/equations.md)
+# (the arm on the slider's 3.4 Hz one) neither grow nor decay (docs/design.md: small residuals, docs/equations.md)
 SCHEMES = ("euler", "symplectic")
 
 
 @dataclass(frozen=True)
 class Solver:
-    """How the task stack A q̇ = b is solved (DESIGN §3.4).
+    """How the task stack A q̇ = b is solved (study §4.3).
 
     Parameters
     ----------
@@ -75,7 +75,7 @@ class Solver:
 
 @dataclass(frozen=True)
 class Start:
-    """The balanced start (DESIGN §4, §9 D3): UAV at rest at the origin, φ = 0.
+    """The balanced start (docs/assumptions.md; docs/design.md: equilibrium start): UAV at rest at the origin, φ = 0.
 
     ``ee`` is the end-effector start point from the UAV CoG (m, world axes); ``guess`` seeds the
     solver (picks the elbow branch); ``fixed`` pins joints (the free parameters of a redundant
@@ -89,7 +89,7 @@ class Start:
 
 @dataclass(frozen=True)
 class Stops:
-    """What ends a run early (DESIGN §7, §9). ``None`` switches a criterion off.
+    """What ends a run early (docs/design.md). ``None`` switches a criterion off.
 
     crash_drop : m of altitude lost that counts as a crash.
     condition_limit : condition-number threshold of the task matrix (cause ``singular``).
@@ -110,7 +110,7 @@ class Stops:
 
 @dataclass(frozen=True)
 class BodySets:
-    """The three body sets of DESIGN §9 D10 (names): static laws, dynamic laws, zero torque."""
+    """The three body sets (names; docs/design.md, body sets): static laws, dynamic laws, zero torque."""
 
     cog: tuple[str, ...] = ()
     torque: tuple[str, ...] = ()
@@ -119,7 +119,7 @@ class BodySets:
 
 @dataclass(frozen=True)
 class Payload:
-    """A payload picked at ``grasp_time`` (DESIGN §3.8): mass kg, contact stiffness N/m."""
+    """A payload picked at ``grasp_time`` (study §5.1): mass kg, contact stiffness N/m."""
 
     mass: float = 0.5
     stiffness: float = 1000.0
@@ -188,7 +188,7 @@ class Scenario:
 
     def replace(self, **changes: Any) -> Scenario:
         """A copy with fields changed. A new ``model`` without new ``bodies`` re-derives the body
-        sets from the new model (DESIGN §9 D10 defaults), so they never name the old model's bodies."""
+        sets from the new model (their defaults, docs/design.md: body sets), so they never name the old model's bodies."""
         if "model" in changes and "bodies" not in changes:
             changes["bodies"] = BodySets()
         return replace(self, **changes)
@@ -297,7 +297,7 @@ def arm_chain(model: Model, point: str) -> tuple[str, ...]:
 
 
 def resolved_sets(model: Model, sets: BodySets, point: str) -> BodySets:
-    """Fill empty sets with their defaults (DESIGN §9 D10)."""
+    """Fill empty sets with their defaults (docs/design.md: body sets)."""
     cog = sets.cog or arm_chain(model, point)
     torque = sets.torque or cog
     fixed = set(model.rigidly_fixed_to_base())

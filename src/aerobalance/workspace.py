@@ -1,14 +1,14 @@
 """Workspace scans (study §3.4): straight lines from the balanced start in N directions.
 
-Every line starts from the same balanced start (DESIGN §9 D3) and follows the straight-line
+Every line starts from the same balanced start (docs/design.md: equilibrium start) and follows the straight-line
 profile of :class:`aerobalance.trajectories.line.Line` until its first stop criterion:
 
 * ``joint-limit`` / ``velocity-limit`` (with the joint): the model's joint ranges and speed
-  limits (DESIGN §4: first revolute ±90°, later revolutes ±140°, prismatic ±0.125 m; 2 rad/s,
+  limits (docs/assumptions.md: first revolute ±90°, later revolutes ±140°, prismatic ±0.125 m; 2 rad/s,
   0.3 m/s), study §3.4;
 * ``uav-translation``: the UAV's horizontal travel beyond 0.02 m, study §3.4;
 * ``ee-error``: end-effector tracking error beyond a bound (not in the study; 0.01 m default);
-* ``singular``: the task matrix's condition number beyond the scenario's limit (DESIGN §9);
+* ``singular``: the task matrix's condition number beyond the scenario's limit (docs/design.md);
 * ``non-finite``, ``crash``: a run that breaks down; ``completed``: no stop within ``max_time``.
 
 The stop point is the end-effector position at the step where the criterion was met. The lines
@@ -161,7 +161,7 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
     directions : int
         Number of equally spaced directions, θ_i = 360° i/N (the study uses 60).
     speed : {'slow', 'fast'} or Line
-        The line profile (DESIGN §4); a :class:`Line` gives a custom profile (its direction is
+        The line profile (docs/assumptions.md); a :class:`Line` gives a custom profile (its direction is
         set per line, its time to ``max_time``).
     max_time : float
         Longest run of one line, s; a line that meets no stop by then is ``completed``.

@@ -1,4 +1,4 @@
-"""The planar multibody model: immutable data, validated on construction (DESIGN §2).
+"""The planar multibody model: immutable data, validated on construction (docs/design.md).
 
 A model is a kinematic tree rooted at the UAV (the *base*, body 0). Every other body hangs
 from a parent through one joint:
@@ -71,7 +71,7 @@ class Joint:
     origin : (float, float)
         Joint position in the parent frame, m.
     angle : float
-        Constant rotation α of the child frame, rad (the joint zero, DESIGN §4).
+        Constant rotation α of the child frame, rad (the joint zero, docs/assumptions.md).
     name : str, optional
         Name of the joint coordinate (``q1``, ``qc`` …); required unless fixed.
     position_limits : (float, float), optional
@@ -153,7 +153,7 @@ class Base:
 
 @dataclass(frozen=True)
 class Model:
-    """A planar kinematic tree rooted at the UAV (DESIGN §2).
+    """A planar kinematic tree rooted at the UAV (docs/design.md).
 
     Bodies are kept in topological order (a parent before its children), the order in which
     the joint vector ``q_m`` is numbered. Construction validates every field.

@@ -1,4 +1,4 @@
-"""Model <-> plain dict (the TOML ``[model]`` table), with strict key checking (DESIGN §2)."""
+"""Model <-> plain dict (the TOML ``[model]`` table), with strict key checking (docs/design.md)."""
 
 from __future__ import annotations
 

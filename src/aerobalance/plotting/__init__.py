@@ -24,7 +24,7 @@ PANEL = (8.0, 5.0)  # in, one figure; readable at DPI
 DPI = 100
 UAV_HALF_SPAN = 0.30  # m, drawing only: the UAV outline's half length along body x
 ROTOR = 0.06          # m, drawing only: rotor stub height and half width
-BOX = (0.20, 0.07)    # m, battery box drawn (the DESIGN §4 inertia assumption)
+BOX = (0.20, 0.07)    # m, battery box drawn (the docs/assumptions.md inertia assumption)
 WHEEL_RADIUS = 0.04   # m, drawing only
 ARM_COLOUR, MECH_COLOUR, UAV_COLOUR = "tab:blue", "tab:orange", "0.25"
 # law kinds whose runs get moments.png (study §3.1–3.3)
@@ -159,7 +159,7 @@ def moments_figure(result):
 def _clip_first_step(ax, y):
     """Scale the axis to steps ≥ 1 and name the step-0 value if it is off that scale.
 
-    A lagged law (DESIGN §9 D7: the wheel starts from T₋₁ = 0) leaves step 0 a spike that
+    A lagged law (docs/design.md: lagged start values: the wheel starts from T₋₁ = 0) leaves step 0 a spike that
     would flatten the rest of the curve.
     """
     if len(y) < 3:

@@ -22,7 +22,7 @@ CAUSE_COLOURS = {"joint-limit": "#d0199f", "velocity-limit": "#1f4fd6", "uav-tra
                  "completed": "#7f7f7f"}
 JOINT_MARKERS = "os^Dvp"
 UAV_HALF_SPAN = 0.52    # m: DJI S1000 wheelbase 1045 mm / 2 (schematic outline only)
-BATTERY_BOX = (0.20, 0.07)  # m, the battery box of DESIGN §4 (ASSUMPTION)
+BATTERY_BOX = (0.20, 0.07)  # m, the battery box of docs/assumptions.md (ASSUMPTION)
 
 
 def _rot(a):

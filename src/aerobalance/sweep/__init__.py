@@ -1,4 +1,4 @@
-"""Design sweeps: any scenario field over values, ranges or random samples, run in batches (DESIGN §6).
+"""Design sweeps: any scenario field over values, ranges or random samples, run in batches (docs/design.md).
 
 A sweep is a TOML file::
 

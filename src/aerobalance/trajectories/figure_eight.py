@@ -13,7 +13,7 @@ from .base import Trajectory, quintic
 
 @dataclass(frozen=True)
 class FigureEight(Trajectory):
-    """Gerono lemniscate x = A_x sin θ, y = A_y sin 2θ, θ = 2π s(t/T) (ASSUMPTION, DESIGN §4).
+    """Gerono lemniscate x = A_x sin θ, y = A_y sin 2θ, θ = 2π s(t/T) (ASSUMPTION, docs/assumptions.md).
 
     Parameters
     ----------

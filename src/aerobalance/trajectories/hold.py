@@ -11,7 +11,7 @@ from .base import Trajectory
 
 @dataclass(frozen=True)
 class Hold(Trajectory):
-    """The end-effector held at its start point for ``time`` s (the at-rest test, DESIGN §9 D3)."""
+    """The end-effector held at its start point for ``time`` s (the at-rest test, docs/design.md: equilibrium start)."""
 
     type = "hold"
     time: float = 5.0

@@ -1,4 +1,4 @@
-"""Straight-line trajectory from rest, the workspace scans' path (study §3.4, Fig. 3.9; DESIGN §4).
+"""Straight-line trajectory from rest, the workspace scans' path (study §3.4, Fig. 3.9; docs/assumptions.md).
 
 The end-effector starts at rest, accelerates along direction θ with the parabolic pulse
 a(t) = 6 v t (T_a − t)/T_a³ (0 ≤ t < T_a), so that its speed rises smoothly to v, and then moves
@@ -8,7 +8,7 @@ at constant speed v without end. With τ = t/T_a:
     ṡ(t) = v,               s(t) = v (t − T_a/2)           for t ≥ T_a.
 
 The study gives only the shape and "twice the speed in half the time"; the values of the slow
-(0.10 m/s, 2 s) and fast (0.20 m/s, 1 s) profiles are DESIGN §4 assumptions.
+(0.10 m/s, 2 s) and fast (0.20 m/s, 1 s) profiles are docs/assumptions.md assumptions.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import numpy as np
 from ..model.core import field_error
 from .base import Trajectory
 
-SLOW = dict(speed=0.10, accel_time=2.0)  # ASSUMPTION, DESIGN §4
-FAST = dict(speed=0.20, accel_time=1.0)  # ASSUMPTION, DESIGN §4: twice the speed in half the time
+SLOW = dict(speed=0.10, accel_time=2.0)  # ASSUMPTION, docs/assumptions.md
+FAST = dict(speed=0.20, accel_time=1.0)  # ASSUMPTION, docs/assumptions.md: twice the speed in half the time
 PROFILES = {"slow": SLOW, "fast": FAST}
 
 

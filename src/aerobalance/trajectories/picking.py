@@ -1,4 +1,4 @@
-"""Payload-picking trajectory (study §5.2, Fig. 5.2; DESIGN §4 "picking path").
+"""Payload-picking trajectory (study §5.2, Fig. 5.2; docs/assumptions.md "picking path").
 
 One straight segment: approach the payload, stop, grasp, then retreat back along the same line,
 very slowly until the payload has left its contact spring and faster afterwards, ending at rest.
@@ -31,7 +31,7 @@ def _hermite5(h, start, end):
 
 @dataclass(frozen=True)
 class Picking(Trajectory):
-    """Approach, grasp and lift along one line (study §5.2; its numbers, DESIGN §4).
+    """Approach, grasp and lift along one line (study §5.2; its numbers, docs/assumptions.md).
 
     The path is p(t) = a·s_q(t/t_g) for the approach (a = ``approach``, s_q the rest-to-rest
     quintic), then p(t) = a − u·s(t) for the retreat, u = a/|a|, with the distance travelled

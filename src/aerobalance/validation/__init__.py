@@ -1,4 +1,4 @@
-"""Independent engines for validation (DESIGN §6, §8): the same model in MuJoCo and Pinocchio.
+"""Independent engines for validation (docs/validation.md): the same model in MuJoCo and Pinocchio.
 
 Nothing in the core package imports this subpackage; only the tests and the CLI do, so
 ``mujoco`` and ``pin`` stay optional dependencies (``pip install aerobalance[validation]``).

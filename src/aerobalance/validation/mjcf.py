@@ -1,7 +1,7 @@
-"""MJCF (MuJoCo XML) generated from an :class:`~aerobalance.model.Model` (DESIGN §6, issue 8).
+"""MJCF (MuJoCo XML) generated from an :class:`~aerobalance.model.Model` (docs/design.md, issue 8).
 
 The MJCF is always generated, never written by hand, so the model stays the one source of truth.
-Mapping (DESIGN §2):
+Mapping (docs/design.md):
 
 * the UAV is one body at the world origin with three joints, in this order: slide along world x,
   slide along world y, hinge about z, all at its CoG (its frame origin). Because the slides come

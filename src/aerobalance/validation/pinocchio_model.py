@@ -1,6 +1,6 @@
-"""The same planar tree as a Pinocchio model (DESIGN §6, §8; issue 8).
+"""The same planar tree as a Pinocchio model (docs/validation.md; issue 8).
 
-Mapping (DESIGN §2):
+Mapping (docs/design.md):
 
 * planar base = three chained joints at the world origin with identity placements: PX, PY
   (massless intermediate bodies) and RZ carrying the UAV. A PX/PY joint's axis is its parent's

@@ -1,11 +1,11 @@
-"""Independent replay of a finished run in MuJoCo (DESIGN §8, issue 8; the study's Adams View check).
+"""Independent replay of a finished run in MuJoCo (docs/validation.md, issue 8; the study's Adams View check).
 
 The study validated each MATLAB configuration by re-simulating it in Adams View with the joint
 motions imposed and the UAV under its controller. :func:`replay` does the same in MuJoCo, an
 engine that shares none of our code (only the model, through :func:`~.mjcf.to_mjcf`):
 
 * **Joint motion.** Our scheme moves the joints piecewise linearly, q_{k+1} = q_k + Δt q̇_k
-  (DESIGN §3.10 step 6): q̇ is piecewise constant and q̈ a train of impulses, which no integrator
+  (docs/design.md, the loop, integrate): q̇ is piecewise constant and q̈ a train of impulses, which no integrator
   can follow. The replay follows the C² cubic spline (not-a-knot) through our samples q_k
   instead: the smooth motion through exactly the joint positions our run visited. Its q̈ is
   piecewise linear with knots on our grid, so with MuJoCo's step dividing Δt the RK4 stages never
@@ -19,7 +19,7 @@ engine that shares none of our code (only the model, through :func:`~.mjcf.to_mj
   a_b = M_bb⁻¹ (F_b − h_b − M_bm a_m) and τ_m = M_mb a_b + M_mm a_m + h_m − F_m,
   where F = (−U1 sin φ, U1 cos φ, U2, 0…) + Jᵀ F_payload. MuJoCo then computes the accelerations
   from these forces with its own forward dynamics and integrates them.
-* **UAV control** (DESIGN §3.9) from MuJoCo's own UAV state, with our run's feed-forward mass and
+* **UAV control** (study §1.2.3) from MuJoCo's own UAV state, with our run's feed-forward mass and
   preloaded roll integrator (``par[P_FF_MASS]``, ``par[P_IPHI0]`` of
   :func:`~aerobalance.simulate.compile_scenario`): U1 = M g − k_Py (y − y₀) − k_Dy ẏ − k_Iy ∫(y − y₀),
   U2 = −k_Pφ φ − k_Dφ φ̇ − k_Iφ ∫φ. The two integrals are MuJoCo activations (``dyntype=
@@ -57,8 +57,8 @@ stability region for h ≤ 0.5 ms."""
 SHARE = 0.02
 """Allowed difference as a share of our peak |roll|, |x − x₀|, |y − y₀| (issue 8)."""
 FLOOR_ROLL = 1e-4
-"""rad at Δt = 1 ms: absolute floor on the allowed roll difference, scaled by Δt/1 ms (DESIGN §9
-D14: where the roll itself is this small it is at the level of our first-order scheme's error)."""
+"""rad at Δt = 1 ms: absolute floor on the allowed roll difference, scaled by Δt/1 ms (docs/design.md,
+small residuals: where the roll itself is this small it is at the level of our first-order scheme's error)."""
 FLOOR_TRANSLATION = 1e-4
 """m at Δt = 1 ms: the same floor for the UAV translation."""
 TRACKING_TOL = 1e-6

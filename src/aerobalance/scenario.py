@@ -188,7 +188,8 @@ class Scenario:
 
     def replace(self, **changes: Any) -> Scenario:
         """A copy with fields changed. A new ``model`` without new ``bodies`` re-derives the body
-        sets from the new model (their defaults, docs/design.md: body sets), so they never name the old model's bodies."""
+        sets from the new model (their defaults, docs/design.md: body sets), so they never name the
+        old model's bodies."""
         if "model" in changes and "bodies" not in changes:
             changes["bodies"] = BodySets()
         return replace(self, **changes)

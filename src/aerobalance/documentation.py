@@ -195,11 +195,13 @@ def speed_block() -> str:
     for name in preset_names():
         t = time_scenario(preset(name, duration=19.0), repeat=5)
         rows.append([name, t["steps"], f"{t['us_per_step']:.3f}", f"{1e3 * t['us_per_step'] * t['steps'] * 1e-6:.1f}"])
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     machine = (
-        f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+        f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (load average {load:.1f}), "
+        f"Python {platform.python_version()}"
     )
     head = (
-        f"Measured by `aerobalance docs --speed` (the benchmark's `time_scenario`) on {machine}, "
+        f"Measured by `aerobalance docs --speed` (the benchmark's `time_scenario`, best of 5) on {machine}, "
         f"{datetime.date.today().isoformat()}; `aerobalance bench` adds MuJoCo's rollout of the same models.\n\n"
     )
     return head + "\n".join(markdown_table(Table(["preset", "steps", "µs per step", "ms per run"], rows)))

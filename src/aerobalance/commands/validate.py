@@ -53,8 +53,16 @@ def _scenarios(args):
     if args.all == bool(args.scenario):
         raise ValueError("scenario: give one PRESET|FILE.toml, or --all")
     names = preset_names() if args.all else [args.scenario]
-    # presets run the 10 s figure-eight unless told otherwise; a file keeps its own length
-    return [scenario_arg(n, args.duration or (DURATION if n in preset_names() else None)) for n in names]
+
+    def duration(name):
+        # figure-eight presets run the 10 s unless told otherwise; a file keeps its own length,
+        # and so do the picking presets under --all (one of them alone refuses a --duration)
+        if name not in preset_names():
+            return args.duration
+        if name.startswith("pick/"):
+            return None if args.all else args.duration
+        return args.duration or DURATION
+    return [scenario_arg(n, duration(n)) for n in names]
 
 
 def _file_name(name: str) -> str:

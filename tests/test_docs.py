@@ -16,9 +16,11 @@ from aerobalance.documentation import BLOCKS, SPEED, fill, generate, pages
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow
 def test_committed_pages_are_what_aerobalance_docs_writes():
     """Regenerate every block and configuration page from this session's runs (the speed block is
-    left as measured: it carries its machine and date) and compare with the committed files."""
+    left as measured: it carries its machine and date) and compare with the committed files.
+    Slow: the validation table replays every preset in MuJoCo (about a minute)."""
     stale = []
     for path, text in generate(ROOT, shared_study_runs()).items():
         old = path.read_text() if path.exists() else ""

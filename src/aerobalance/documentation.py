@@ -16,13 +16,14 @@ block must equal what the command writes, which ``tests/test_docs.py`` checks.
 from __future__ import annotations
 
 import datetime
+import math
 import os
 import platform
 import re
 from collections.abc import Callable
 from pathlib import Path
 
-from .claims import CLAIMS, StudyRuns, counts, evaluate_all
+from .claims import CLAIMS, ROUND_OFF_DEG, StudyRuns, counts, evaluate_all
 from .report import PERIODS, Table, configuration_pages, markdown_table, metrics_table, roll_cell
 
 BLOCK = re.compile(
@@ -186,6 +187,68 @@ def rs_table(runs: StudyRuns) -> str:
     )
 
 
+VALIDATION_TIMESTEP = 2.5e-4  # s: MuJoCo's RK4 step, as `aerobalance validate` by default
+VALIDATION_PERIOD = 10.0  # s: the figure-eight of the validated presets (`aerobalance validate`'s default)
+TRACKING_FLOOR = 1e-9  # rad or m: joint tracking below this is round-off of the spline replay
+
+
+def validation_rows(runs: StudyRuns) -> list[dict]:
+    """`aerobalance validate --all`'s rows (every preset replayed in MuJoCo), computed once per runs."""
+    if "validation" not in runs.extra:
+        from .presets import preset, preset_names
+        from .validation.replay import table_row, validate
+
+        rows = []
+        for name in preset_names():
+            scenario = preset(name) if name.startswith("pick/") else preset(name, duration=VALIDATION_PERIOD)
+            rows.append(table_row(name, validate(scenario, VALIDATION_TIMESTEP)[1]))
+        runs.extra["validation"] = rows
+    return runs.extra["validation"]
+
+
+def validation_table(runs: StudyRuns) -> str:
+    """The MuJoCo replay of every preset: differences, and their share of our peak; a share of a
+    peak at round-off, and a joint tracking error at round-off, have no meaningful digits."""
+
+    def share(row, tag):
+        if tag == "roll" and row["peak_roll"] < math.radians(ROUND_OFF_DEG):
+            return "— (our peak is round-off)"
+        return f"{100 * row[f'd{tag}_share']:.3g}"
+
+    rows = [
+        [
+            r["preset"],
+            r["run"],
+            f"{r['compared_s']:.3f}",
+            f"{r['max_abs_droll']:.2e}",
+            share(r, "roll"),
+            f"{r['max_abs_dx']:.2e}",
+            share(r, "x"),
+            f"{r['max_abs_dy']:.2e}",
+            share(r, "y"),
+            f"< {TRACKING_FLOOR:g}"
+            if r["joint_tracking_error"] < TRACKING_FLOOR
+            else f"{r['joint_tracking_error']:.1e}",
+            "pass" if r["passed"] else "FAIL",
+        ]
+        for r in validation_rows(runs)
+    ]
+    header = [
+        "preset",
+        "run",
+        "compared (s)",
+        "max \\|Δroll\\| (rad)",
+        "Δroll/peak (%)",
+        "max \\|Δx\\| (m)",
+        "Δx/peak (%)",
+        "max \\|Δy\\| (m)",
+        "Δy/peak (%)",
+        "joint tracking (rad, m)",
+        "result",
+    ]
+    return "\n".join(_raw_markdown(Table(header, rows)))
+
+
 def speed_block() -> str:
     """Our µs per simulated step for every preset (19 s figure-eight, best of 5), with the machine and date."""
     from .bench import time_scenario
@@ -221,6 +284,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "pick-table": pick_table,
     "workspace-table": workspace_table,
     "rs-table": rs_table,
+    "validation-table": validation_table,
 }
 
 

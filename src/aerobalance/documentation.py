@@ -21,6 +21,7 @@ import os
 import platform
 import re
 from collections.abc import Callable
+from itertools import pairwise
 from pathlib import Path
 
 from .claims import CLAIMS, ROUND_OFF_DEG, StudyRuns, counts, evaluate_all
@@ -249,6 +250,29 @@ def validation_table(runs: StudyRuns) -> str:
     return "\n".join(_raw_markdown(Table(header, rows)))
 
 
+def dt_study_table(runs: StudyRuns) -> str:
+    """`aerobalance validate --all --dt-study`'s ratios: the max difference from MuJoCo at one of our
+    Δt over the next smaller one, for roll, x and y (2.00: first order). The 1 ms replay is the
+    validation table's."""
+    from .commands.validate import DT_STUDY
+    from .presets import preset
+    from .validation.replay import validate
+
+    rows = []
+    for first in validation_rows(runs):
+        name = first["preset"]
+        scenario = preset(name) if name.startswith("pick/") else preset(name, duration=VALIDATION_PERIOD)
+        by_dt = [first] + [validate(scenario.replace(dt=dt), VALIDATION_TIMESTEP)[1].metrics for dt in DT_STUDY[1:]]
+        cells = [name]
+        for key in ("roll", "x", "y"):
+            d = [m[f"max_abs_d{key}"] for m in by_dt]
+            cells += [f"{a / b:.2f}" if b > 0 else "—" for a, b in pairwise(d)]
+        rows.append(cells)
+    steps = [f"{1e3 * a:g}→{1e3 * b:g}" for a, b in pairwise(DT_STUDY)]
+    header = ["preset"] + [f"Δ{key} {step}" for key in ("roll", "x", "y") for step in steps]
+    return "\n".join(_raw_markdown(Table(header, rows)))
+
+
 def speed_block() -> str:
     """Our µs per simulated step for every preset (19 s figure-eight, best of 5), with the machine and date."""
     from .bench import time_scenario
@@ -285,6 +309,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "workspace-table": workspace_table,
     "rs-table": rs_table,
     "validation-table": validation_table,
+    "validation-dt-study": dt_study_table,
 }
 
 

@@ -188,6 +188,80 @@ def rs_table(runs: StudyRuns) -> str:
     )
 
 
+# --- sensitivity studies behind the claims' reasons (docs/claims-chapters-2-3.md) ----------------
+
+PENDULUM_LENGTHS = (0.10, 0.13, 0.15, 0.17, 0.19, 0.21, 0.23, 0.25)  # m; 0.25: the assumed default
+COUNTERWEIGHT_HEIGHTS = (-0.15, -0.17, -0.19, -0.21, -0.23)  # m below the UAV CoG; -0.19: the default
+ELBOW_BRANCHES = (("q4 < 0 (default)", (("q3", -0.3), ("q4", -1.5))), ("q4 > 0", (("q3", 0.3), ("q4", 1.5))))
+BATTERY_HEIGHTS = (-0.01, -0.03, -0.06, -0.10)  # m, r_s; -0.03: the study's
+
+
+def _summary(scenario) -> dict:
+    from .simulate import simulate
+
+    return simulate(scenario).summary
+
+
+def _sensitivity_table(label: str, values, fmt: str, rows) -> str:
+    """A table with one column per value and one row per (title, cells)."""
+    header = [label] + [fmt.format(v) for v in values]
+    return "\n".join(_raw_markdown(Table(header, [[title, *cells] for title, cells in rows])))
+
+
+def pendulum_length_table(runs: StudyRuns) -> str:
+    """R5 (roll) and R6 (Δx) ratios sliding-battery / pendulum against the pendulum length."""
+    from .presets import preset
+
+    base = preset("pendulum").model
+    rows = []
+    for claim, metric in (("R5", "max_abs_roll_deg"), ("R6", "max_abs_dx")):
+        for period in PERIODS:
+            slider = runs.summary("sliding-battery", period)[metric]
+            cells = []
+            for length in PENDULUM_LENGTHS:
+                model = base.with_body("pendulum", com=(length, 0.0))
+                cells.append(f"{slider / _summary(preset('pendulum', duration=period, model=model))[metric]:.2f}")
+            rows.append((f"{claim}, {period:g} s", cells))
+    return _sensitivity_table("pendulum (m)", PENDULUM_LENGTHS, "{:.2f}", rows)
+
+
+def counterweight_height_table(runs: StudyRuns) -> str:
+    """R7's roll ratio dual-arm-x / pendulum against the counterweight arm's start height."""
+    from .balancing import CounterweightArm
+    from .presets import GUESS_2R, preset
+    from .scenario import Start
+
+    rows = []
+    for branch, guess in ELBOW_BRANCHES:
+        for period in PERIODS if branch.endswith("(default)") else PERIODS[:1]:
+            pendulum = runs.roll("pendulum", period)
+            cells = []
+            for height in COUNTERWEIGHT_HEIGHTS:
+                law = CounterweightArm(("cw1", "cw2"), "x", start_height=height)
+                s = _summary(preset("dual-arm-x", duration=period, laws=(law,), start=Start(guess=GUESS_2R + guess)))
+                cells.append(f"{s['max_abs_roll_deg'] / pendulum:.2f}")
+            rows.append((f"roll dual-arm-x / pendulum, elbow {branch}, {period:g} s", cells))
+    return _sensitivity_table("counterweight CoG height (m)", COUNTERWEIGHT_HEIGHTS, "{:+.2f}", rows)
+
+
+def battery_height_table(runs: StudyRuns) -> str:
+    """R12's Δx ratio dynamic-sliding-battery / arm-on-slider with the battery at r_s in both."""
+    from .presets import preset
+    from .studies import with_rs
+
+    rows = []
+    for period in PERIODS:
+        cells = []
+        for rs in BATTERY_HEIGHTS:
+            dx = [
+                _summary(with_rs(preset(n, duration=period), rs))["max_abs_dx"]
+                for n in ("dynamic-sliding-battery", "arm-on-slider")
+            ]
+            cells.append(f"{dx[0] / dx[1]:.2f}")
+        rows.append((f"Δx dynamic / arm-on-slider, {period:g} s", cells))
+    return _sensitivity_table("r_s (m)", BATTERY_HEIGHTS, "{:+.2f}", rows)
+
+
 VALIDATION_TIMESTEP = 2.5e-4  # s: MuJoCo's RK4 step, as `aerobalance validate` by default
 VALIDATION_PERIOD = 10.0  # s: the figure-eight of the validated presets (`aerobalance validate`'s default)
 TRACKING_FLOOR = 1e-9  # rad or m: joint tracking below this is round-off of the spline replay
@@ -309,6 +383,9 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "workspace-table": workspace_table,
     "rs-table": rs_table,
     "validation-table": validation_table,
+    "r5-r6-pendulum-length": pendulum_length_table,
+    "r7-counterweight-height": counterweight_height_table,
+    "r12-battery-height": battery_height_table,
     "validation-dt-study": dt_study_table,
 }
 

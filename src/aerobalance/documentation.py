@@ -15,6 +15,7 @@ block must equal what the command writes, which ``tests/test_docs.py`` checks.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import math
 import os
@@ -228,7 +229,7 @@ def pendulum_length_table(runs: StudyRuns) -> str:
 def counterweight_height_table(runs: StudyRuns) -> str:
     """R7's roll ratio dual-arm-x / pendulum against the counterweight arm's start height."""
     from .balancing import CounterweightArm
-    from .presets import GUESS_2R, preset
+    from .presets import preset
     from .scenario import Start
 
     rows = []
@@ -238,23 +239,37 @@ def counterweight_height_table(runs: StudyRuns) -> str:
             cells = []
             for height in COUNTERWEIGHT_HEIGHTS:
                 law = CounterweightArm(("cw1", "cw2"), "x", start_height=height)
-                s = _summary(preset("dual-arm-x", duration=period, laws=(law,), start=Start(guess=GUESS_2R + guess)))
+                s = _summary(
+                    preset(
+                        "dual-arm-x",
+                        duration=period,
+                        laws=(law,),
+                        start=Start(guess=preset("initial-2r").start.guess + guess),
+                    )
+                )
                 cells.append(f"{s['max_abs_roll_deg'] / pendulum:.2f}")
             rows.append((f"roll dual-arm-x / pendulum, elbow {branch}, {period:g} s", cells))
     return _sensitivity_table("counterweight CoG height (m)", COUNTERWEIGHT_HEIGHTS, "{:+.2f}", rows)
 
 
+def _battery_at(scenario, rs: float):
+    """The scenario with its battery's joint at body height ``rs`` (m), x unchanged (0)."""
+    joint = scenario.model.body("battery").joint
+    return scenario.replace(
+        model=scenario.model.with_body("battery", joint=dataclasses.replace(joint, origin=(0.0, rs)))
+    )
+
+
 def battery_height_table(runs: StudyRuns) -> str:
     """R12's Δx ratio dynamic-sliding-battery / arm-on-slider with the battery at r_s in both."""
     from .presets import preset
-    from .studies import with_rs
 
     rows = []
     for period in PERIODS:
         cells = []
         for rs in BATTERY_HEIGHTS:
             dx = [
-                _summary(with_rs(preset(n, duration=period), rs))["max_abs_dx"]
+                _summary(_battery_at(preset(n, duration=period), rs))["max_abs_dx"]
                 for n in ("dynamic-sliding-battery", "arm-on-slider")
             ]
             cells.append(f"{dx[0] / dx[1]:.2f}")
@@ -328,9 +343,8 @@ def dt_study_table(runs: StudyRuns) -> str:
     """`aerobalance validate --all --dt-study`'s ratios: the max difference from MuJoCo at one of our
     Δt over the next smaller one, for roll, x and y (2.00: first order). The 1 ms replay is the
     validation table's."""
-    from .commands.validate import DT_STUDY
     from .presets import preset
-    from .validation.replay import validate
+    from .validation.replay import DT_STUDY, validate
 
     rows = []
     for first in validation_rows(runs):
@@ -422,14 +436,3 @@ def generate(root, runs: StudyRuns | None = None, figures: bool = False, speed: 
     out = {path: fill(path.read_text(), runs, str(path.relative_to(root)), speed) for path in pages(root)}
     out.update(configuration_pages(root / "docs", runs=runs, figures=figures, write=False))
     return out
-
-
-def write(texts: dict[Path, str]) -> list[Path]:
-    """Write the pages whose text changed; returns them."""
-    changed = [p for p, text in texts.items() if not p.exists() or p.read_text() != text]
-    for path in changed:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(texts[path])
-        tmp.replace(path)
-    return changed

@@ -292,9 +292,19 @@ def configuration_pages(docs_dir, names=None, runs: StudyRuns | None = None, fig
             lines.append(f"![{f.stem}](../figures/{slug}/{f.name})")
         pages[docs / "configurations" / f"{slug}.md"] = "\n".join(lines) + "\n"
     if write:
-        from .documentation import write as write_pages
         write_pages(pages)
     return pages
+
+
+def write_pages(texts: dict[Path, str]) -> list[Path]:
+    """Write the pages whose text changed, each atomically (a temporary file renamed); returns them."""
+    changed = [p for p, text in texts.items() if not p.exists() or p.read_text() != text]
+    for path in changed:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(texts[path])
+        tmp.replace(path)
+    return changed
 
 
 def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:

@@ -42,8 +42,8 @@ def cell(value, fmt: str | None = None) -> str:
 
 
 def header(columns) -> str:
-    """The header and rule lines of a Markdown table."""
-    return "| " + " | ".join(h for _, h, _ in columns) + " |\n|" + "---|" * len(columns)
+    """The header and rule lines of a Markdown table (pipes in a header escaped, as in cells)."""
+    return "| " + " | ".join(h.replace("|", "\\|") for _, h, _ in columns) + " |\n|" + "---|" * len(columns)
 
 
 def row(values: dict, columns) -> str:

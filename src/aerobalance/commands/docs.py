@@ -18,7 +18,8 @@ def add(sub):
 def run(args) -> int:
     from pathlib import Path
 
-    from ..documentation import generate, write
+    from ..documentation import generate
+    from ..report import write_pages
 
     root = Path(args.root)
     if not (root / "README.md").is_file() or not (root / "docs").is_dir():
@@ -29,6 +30,6 @@ def run(args) -> int:
         for path in stale:
             print(f"out of date: {path.relative_to(root)}")
         return 1 if stale else 0
-    for path in write(texts):
+    for path in write_pages(texts):
         print(f"wrote {path.relative_to(root)}")
     return 0

@@ -13,7 +13,6 @@ from pathlib import Path
 
 from . import scenario_arg
 
-DT_STUDY = (1e-3, 5e-4, 2.5e-4)  # s: our steps in the Δt study
 DURATION = 10.0                   # s: the figure-eight of presets validated by default (issue 8)
 
 # (key, header, format) of a validation row; the shares are of our peak values
@@ -78,7 +77,7 @@ def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None
 
 
 def run(args) -> int:
-    from ..validation.replay import table_row, validate
+    from ..validation.replay import DT_STUDY, table_row, validate
     scenarios = _scenarios(args)
     out = Path(args.out or (Path("out") / "validate" / ("" if args.all else _file_name(scenarios[0].name))))
     out.mkdir(parents=True, exist_ok=True)

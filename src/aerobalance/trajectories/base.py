@@ -12,15 +12,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model.core import field_error
 from ..model.io import dataclass_to_dict
 
 
-def quintic(tau):
+def quintic(tau: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1] (clipped) with ds/dτ and d²s/dτ² (rest to rest)."""
     tau = np.clip(tau, 0.0, 1.0)
     s = tau**3 * (10 - 15 * tau + 6 * tau**2)
@@ -40,13 +41,13 @@ class Trajectory:
     def duration(self) -> float:
         raise NotImplementedError
 
-    def sample(self, t):
+    def sample(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         raise NotImplementedError
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return dataclass_to_dict(self, type=self.type)
 
-    def _positive(self, name):
+    def _positive(self, name: str) -> None:
         v = getattr(self, name)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or not math.isfinite(v):
             raise field_error(f"trajectory.{name}", "> 0", v)

@@ -1,4 +1,6 @@
-"""The figure-eight of the study's chapters 2–4 (its shape an ASSUMPTION, docs/assumptions.md): TOML ``type = "figure-eight"``."""
+"""The figure-eight of the study's chapters 2–4 (its shape an ASSUMPTION, docs/assumptions.md).
+
+TOML ``type = "figure-eight"``."""
 
 from __future__ import annotations
 

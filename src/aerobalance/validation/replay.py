@@ -54,6 +54,8 @@ OMEGA_TRACK = 200.0
 With the computed torque exact it only removes round-off; ω h ≤ 0.1 keeps RK4 well inside its
 stability region for h ≤ 0.5 ms."""
 
+DT_STUDY = (1e-3, 5e-4, 2.5e-4)
+"""s: our steps in the Δt study (`aerobalance validate --dt-study`, docs/validation.md)."""
 SHARE = 0.02
 """Allowed difference as a share of our peak |roll|, |x − x₀|, |y − y₀| (issue 8)."""
 FLOOR_ROLL = 1e-4

@@ -42,8 +42,12 @@ def workdir(tmp_path_factory):
     whose ``aerobalance`` and ``python`` are this interpreter's, importing this checkout."""
     work = tmp_path_factory.mktemp("readme")
     shutil.copytree(ROOT / "examples", work / "examples")
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-               PYTHONPATH=str(Path(aerobalance.__file__).parents[1]), MPLBACKEND="Agg")
+    env = dict(
+        os.environ,
+        PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+        PYTHONPATH=str(Path(aerobalance.__file__).parents[1]),
+        MPLBACKEND="Agg",
+    )
     return work, env
 
 
@@ -60,6 +64,5 @@ def test_readme_command_runs_as_written(line, workdir):
 @pytest.mark.parametrize("block", PYTHON)
 def test_readme_python_runs_as_written(block, workdir):
     work, env = workdir
-    done = subprocess.run([sys.executable, "-c", block], cwd=work, env=env, capture_output=True, text=True,
-                          timeout=600)
+    done = subprocess.run([sys.executable, "-c", block], cwd=work, env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, f"{block}\n{done.stderr[-2000:]}"

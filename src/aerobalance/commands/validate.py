@@ -13,7 +13,6 @@ from pathlib import Path
 
 from . import scenario_arg
 
-DT_STUDY = (1e-3, 5e-4, 2.5e-4)  # s: our steps in the Δt study
 DURATION = 10.0                   # s: the figure-eight of presets validated by default (issue 8)
 
 # (key, header, format) of a validation row; the shares are of our peak values
@@ -53,8 +52,16 @@ def _scenarios(args):
     if args.all == bool(args.scenario):
         raise ValueError("scenario: give one PRESET|FILE.toml, or --all")
     names = preset_names() if args.all else [args.scenario]
-    # presets run the issue's 10 s figure-eight unless told otherwise; a file keeps its own length
-    return [scenario_arg(n, args.duration or (DURATION if n in preset_names() else None)) for n in names]
+
+    def duration(name):
+        # figure-eight presets run the issue's 10 s unless told otherwise; a file keeps its own length,
+        # and so do the picking presets under --all (one of them alone refuses a --duration)
+        if name not in preset_names():
+            return args.duration
+        if name.startswith("pick/"):
+            return None if args.all else args.duration
+        return args.duration or DURATION
+    return [scenario_arg(n, duration(n)) for n in names]
 
 
 def _file_name(name: str) -> str:
@@ -70,7 +77,7 @@ def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None
 
 
 def run(args) -> int:
-    from ..validation.replay import table_row, validate
+    from ..validation.replay import DT_STUDY, table_row, validate
     scenarios = _scenarios(args)
     out = Path(args.out or (Path("out") / "validate" / ("" if args.all else _file_name(scenarios[0].name))))
     out.mkdir(parents=True, exist_ok=True)

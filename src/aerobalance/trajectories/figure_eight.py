@@ -1,4 +1,6 @@
-"""The figure-eight of the study's chapters 2–4 (its shape an ASSUMPTION, docs/assumptions.md): TOML ``type = "figure-eight"``."""
+"""The figure-eight of the study's chapters 2–4 (its shape an ASSUMPTION, docs/assumptions.md).
+
+TOML ``type = "figure-eight"``."""
 
 from __future__ import annotations
 
@@ -13,7 +15,7 @@ from .base import Trajectory, quintic
 
 @dataclass(frozen=True)
 class FigureEight(Trajectory):
-    """Gerono lemniscate x = A_x sin θ, y = A_y sin 2θ, θ = 2π s(t/T) (ASSUMPTION, DESIGN §4).
+    """Gerono lemniscate x = A_x sin θ, y = A_y sin 2θ, θ = 2π s(t/T) (ASSUMPTION, docs/assumptions.md).
 
     Parameters
     ----------

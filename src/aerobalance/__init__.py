@@ -6,10 +6,23 @@
 """
 
 from ._version import __version__
-from .model import Model
-from .presets import preset, preset_names
-from .results import Result
-from .scenario import Scenario, load, loads
-from .simulate import simulate
+
+# the public names load on first use (PEP 562): ``import aerobalance`` and the CLI's ``list`` and
+# ``--help`` do not pay for numba, scipy or the compiled loop
+_PUBLIC = {"Model": "model", "Result": "results", "Scenario": "scenario", "load": "scenario", "loads": "scenario",
+           "preset": "presets", "preset_names": "presets", "simulate": "simulate"}
 
 __all__ = ["Model", "Result", "Scenario", "load", "loads", "preset", "preset_names", "simulate", "__version__"]
+
+
+def __getattr__(name):
+    if name not in _PUBLIC:
+        raise AttributeError(f"module 'aerobalance' has no attribute {name!r}")
+    from importlib import import_module
+    value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_PUBLIC))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from collections.abc import Sequence
@@ -14,6 +13,9 @@ import numpy as np
 
 from ._version import __version__
 from .model import model_description
+from .timeseries import check_formats
+from .timeseries import read as load_timeseries  # noqa: F401  (the reader of what save writes)
+from .timeseries import write as write_timeseries
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -22,7 +24,6 @@ if TYPE_CHECKING:
     from .model.core import Model
     from .scenario import Scenario
 
-FORMATS = ("csv", "npz", "mat")
 DYNAMICS_METRICS = ("max_abs_reaction_moment", "max_abs_net_moment")  # need inverse dynamics
 
 
@@ -160,23 +161,11 @@ class Result:
 
     # --- output -----------------------------------------------------------------------------------
     def save(self, out_dir: str | Path, formats: Sequence[str] = ("csv",)) -> Path:
-        """Write timeseries.(csv|npz|mat), summary.json, scenario.toml and model.json to out_dir."""
+        """Write timeseries.(csv|npz|parquet|mat), summary.json, scenario.toml and model.json to out_dir."""
         out = Path(out_dir)
+        check_formats(formats)
         out.mkdir(parents=True, exist_ok=True)
-        for fmt in formats:
-            if fmt not in FORMATS:
-                raise ValueError(f"format: must be one of {', '.join(FORMATS)}, got {fmt!r}")
-        names = list(self.columns)
-        if "csv" in formats:
-            with open(out / "timeseries.csv", "w", newline="") as fh:
-                w = csv.writer(fh)
-                w.writerow(names)
-                w.writerows(np.column_stack([self.columns[k] for k in names]).tolist())
-        if "npz" in formats:
-            np.savez_compressed(out / "timeseries.npz", **self.columns)  # type: ignore[arg-type]
-        if "mat" in formats:
-            from scipy.io import savemat
-            savemat(out / "timeseries.mat", {k.replace("-", "_"): v for k, v in self.columns.items()})
+        write_timeseries(self.columns, out, formats)
         (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
         self.scenario.save(out / "scenario.toml")
         (out / "model.json").write_text(json.dumps(model_description(self.model), indent=2) + "\n")
@@ -227,15 +216,3 @@ class _ColumnStats:
     def max_abs(self, name: str, about: float = 0.0) -> float:
         """max |v − about| over the log (exact: subtraction is monotonic in floating point)."""
         return max(abs(self.max(name) - about), abs(self.min(name) - about)) if self.rows else 0.0
-
-
-def load_timeseries(path: str | Path) -> dict[str, np.ndarray]:
-    """Read a timeseries.csv or .npz back into columns."""
-    path = Path(path)
-    if path.suffix == ".npz":
-        with np.load(path) as z:
-            return {k: z[k] for k in z.files}
-    with open(path) as fh:
-        header = next(csv.reader(fh))
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {k: data[:, i] for i, k in enumerate(header)}

@@ -6,10 +6,9 @@ from pathlib import Path
 
 
 def add(sub):
-    from ..payload import PICK_CONFIGS
     p = sub.add_parser("pick", help="load picking (study §5): run the configurations, write figures and a table")
     p.add_argument("configs", nargs="*", metavar="CONFIG",
-                   help=f"configurations (default: {' '.join(PICK_CONFIGS)}); 'x' or 'pick/x'")
+                   help="configurations (default: every pick/ preset of `aerobalance list`); 'x' or 'pick/x'")
     p.add_argument("--out", default="out/pick", help="output folder (default out/pick)")
     p.add_argument("--no-run-figures", action="store_true", help="skip each run's own figure set")
     p.set_defaults(func=pick)

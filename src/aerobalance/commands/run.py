@@ -12,7 +12,7 @@ def add(sub):
     p.add_argument("scenario", help="preset name or scenario .toml")
     p.add_argument("--out", default=None, help="output folder (default out/<name>)")
     p.add_argument("--duration", type=float, default=None, help="figure-eight period / run length, s")
-    p.add_argument("--format", default="csv", help="comma-separated: csv,npz,mat")
+    p.add_argument("--format", default="csv", help="comma-separated: csv (default), npz, parquet, mat")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(func=run)
     q = sub.add_parser("list", help="list the presets")

@@ -1,0 +1,81 @@
+"""The time-series writers (issue 22 item 3): every format reads back to the same bits, and the
+CSV is byte for byte what 0.1.0 wrote (``csv.writer`` over ``tolist()``), so scripts reading it
+see no change.
+
+The columns are drawn by hypothesis over every finite double (subnormals, ±0, the extremes) plus
+NaN and ±inf, so a writer that rounds, drops a sign or trims a digit fails here.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from aerobalance import timeseries
+
+SPECIAL = (np.nan, np.inf, -np.inf, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308)
+
+
+def _bits(columns):
+    return {k: np.asarray(v, float).view(np.int64) for k, v in columns.items()}
+
+
+def _same(a, b):
+    """Equal names, order and bits; NaN equal to NaN (its payload is not part of the format)."""
+    assert list(a) == list(b)
+    for k in a:
+        x, y = np.asarray(a[k], float), np.asarray(b[k], float)
+        nan = np.isnan(x)
+        assert (np.isnan(y) == nan).all(), k
+        assert np.array_equal(x[~nan].view(np.int64), y[~nan].view(np.int64)), k
+
+
+def _csv_0_1_0(columns) -> str:
+    """The 0.1.0 writer (results.Result.save before issue 22), as the reference for the bytes."""
+    fh = io.StringIO(newline="")
+    w = csv.writer(fh)
+    names = list(columns)
+    w.writerow(names)
+    w.writerows(np.column_stack([columns[k] for k in names]).tolist())
+    return fh.getvalue()
+
+
+doubles = st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True, width=64)
+
+
+@st.composite
+def column_sets(draw):
+    rows = draw(st.integers(1, 40))
+    names = draw(st.lists(st.from_regex(r"[a-z][a-z0-9_]{0,8}", fullmatch=True), min_size=1, max_size=6,
+                          unique=True))
+    columns = {}
+    for name in names:
+        values = draw(st.lists(st.one_of(doubles, st.sampled_from(SPECIAL)), min_size=rows, max_size=rows))
+        columns[name] = np.array(values, float)
+    return columns
+
+
+@settings(max_examples=60, deadline=None)
+@given(column_sets())
+def test_csv_reads_back_to_the_same_bits_and_bytes_as_0_1_0(tmp_path_factory, columns):
+    path = timeseries.write_csv(columns, tmp_path_factory.mktemp("csv") / "timeseries.csv")
+    assert path.read_bytes().decode() == _csv_0_1_0(columns)
+    _same(timeseries.read(path), columns)
+
+
+@pytest.mark.parametrize("fmt", ["npz", "parquet"])
+@settings(max_examples=20, deadline=None)
+@given(columns=column_sets())
+def test_binary_formats_read_back_to_the_same_bits(tmp_path_factory, fmt, columns):
+    (path,) = timeseries.write(columns, tmp_path_factory.mktemp(fmt), (fmt,))
+    _same(timeseries.read(path), columns)
+
+
+def test_an_unknown_format_names_the_field_and_the_choices(tmp_path):
+    with pytest.raises(ValueError, match=r"format: must be one of csv, npz, parquet, mat, got 'xlsx'"):
+        timeseries.write({"t": np.zeros(2)}, tmp_path, ("csv", "xlsx"))
+    assert not list(tmp_path.iterdir())  # checked before anything is written

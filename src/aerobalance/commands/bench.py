@@ -20,7 +20,25 @@ def add(sub):
     p.add_argument("--sweep", metavar="SPEC", help="instead: time a whole sweep (e.g. "
                    "examples/sweeps/benchmark_1000.toml) and split one run into its stages")
     p.add_argument("--workers", type=int, help="sweep processes (default: all cores)")
+    p.add_argument("--process", action="store_true", help="instead: time commands as whole processes "
+                   "(first run after install, cached run, list, --help, reproduce), median of --repeat runs")
+    p.add_argument("--only", metavar="KEYS", help="with --process: comma-separated targets "
+                   "(compile, run, run_figures, list, help, reproduce; default all)")
+    p.add_argument("--json", metavar="FILE", help="with --process: also write the figures as JSON")
     p.set_defaults(func=bench)
+
+
+def bench_process(args) -> int:
+    import json
+    from pathlib import Path
+
+    from ..process_bench import markdown, measure
+    keys = [k.strip() for k in args.only.split(",") if k.strip()] if args.only else None
+    result = measure(keys, repeat=args.repeat)
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+    print(markdown(result), end="")
+    return 0
 
 
 def bench_sweep(args) -> int:
@@ -40,6 +58,10 @@ def bench_sweep(args) -> int:
 
 
 def bench(args) -> int:
+    if args.repeat < 1:
+        raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
+    if args.process:
+        return bench_process(args)
     if args.sweep:
         return bench_sweep(args)
     import time
@@ -50,8 +72,6 @@ def bench(args) -> int:
     from ..presets import preset, preset_names
     from ..tables import header, row
     names = args.presets or preset_names()
-    if args.repeat < 1:
-        raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
     t0 = time.perf_counter()
     time_scenario(preset(names[0], duration=args.duration), repeat=1)
     print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")

@@ -13,9 +13,10 @@ import dataclasses
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from aerobalance.cli import main
-from aerobalance.plotting import figure_set
+from aerobalance.plotting import decimated, draw_sets, figure_set, figures
 from aerobalance.presets import preset
 from aerobalance.simulate import simulate
 from aerobalance.studies import rs_study
@@ -113,3 +114,52 @@ def test_rs_study_changes_only_the_battery_height():
     plain = metrics(simulate(preset("sliding-battery", duration=10)))
     for key in ("max_roll_deg", "max_dx_mm", "max_dy_mm", "ee_max_error_mm", "mechanism_max_speed"):
         assert row[key] == plain[key], key
+
+
+@pytest.mark.parametrize("duration", [19.0, 10.0])
+def test_r4_roll_falls_monotonically_as_rs_decreases(duration):
+    """Study §2.2, R4: max |roll| falls strictly as r_s goes from +0.06 to −0.06 m."""
+    rows = rs_study(duration=duration)
+    rolls = [r["max_roll_deg"] for r in rows]
+    print(f"R4 {duration:g} s: r_s -> max|roll| deg, ratio previous/this")
+    for r in rows:
+        print(f"  {r['r_s_m']:+.2f}  {r['max_roll_deg']:.4g}  {r['roll_ratio_prev']:.3g}")
+    print(f"  ratio +0.06/-0.06 = {rolls[0] / rolls[-1]:.3g}")
+    assert all(r["termination"] == "completed" for r in rows)
+    assert all(a > b for a, b in zip(rolls, rolls[1:]))
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(1, 60_000).flatmap(lambda n: st.tuples(
+    st.just(n), st.integers(0, 2**32 - 1), st.sampled_from([1, 7, 100, 1000]))))
+def test_decimated_keeps_every_buckets_extremes_and_nothing_else(case):
+    """Each bucket of samples keeps its minimum and maximum (the pixels a line covers in a
+    pixel column), every kept point is an original sample in time order, and a series too
+    short to gain from it comes back whole."""
+    n, seed, buckets = case
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * 1e-3
+    y = np.cumsum(rng.normal(size=n))  # a random walk: extremes anywhere
+    td, yd = decimated(t, y, buckets)
+    if n <= 4 * buckets:
+        assert td is t or np.array_equal(td, t)
+        assert np.array_equal(yd, y)
+        return
+    idx = np.searchsorted(t, td)
+    assert np.array_equal(t[idx], td) and np.array_equal(y[idx], yd) and (np.diff(idx) > 0).all()
+    k = n // buckets
+    for b in range(buckets):
+        kept = yd[(idx >= b * k) & (idx < (b + 1) * k)]
+        chunk = y[b * k:(b + 1) * k]
+        assert kept.max() == chunk.max() and kept.min() == chunk.min()
+    assert len(yd) <= 2 * buckets + (n - buckets * k) + 2  # the tail past the last whole bucket stays
+    assert idx[0] == 0 and idx[-1] == n - 1
+
+
+def test_figures_drawn_by_several_processes_are_the_ones_drawn_by_one(tmp_path):
+    result = simulate(short("reaction-wheel"))
+    (one,) = draw_sets([(result, tmp_path / "one")], workers=1)
+    (two,) = draw_sets([(result, tmp_path / "two")], workers=2)
+    assert [p.name for p in one] == [p.name for p in two] == list(figures(result))
+    for a, b in zip(one, two):
+        assert a.read_bytes() == b.read_bytes(), a.name

@@ -68,13 +68,23 @@ def _rel(path, out: Path) -> str:
 
 def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]:
     """Every preset of chapters 2–4 with each figure-eight: runs saved with their figure sets,
-    and a roll overlay per chapter and period."""
+    and a roll overlay per chapter and period.
+
+    A run's folder keeps its time series as float32 Parquet: the report links none of them, as
+    full-precision CSV they were 95 % of the 264 MB it wrote, and ``aerobalance run
+    runs/<run>/scenario.toml`` gives back the exact float64 series. The figure sets of all runs
+    are drawn at the end, one process per core (:func:`aerobalance.plotting.draw_sets`).
+    """
+    import numpy as np
+
+    from .plotting import draw_sets
     from .plotting.compare import roll_overlay
     from .presets import preset
     from .simulate import simulate
-    sections = []
+    from .timeseries import write_parquet
+    sections, sets = [], []
     for title, names in CHAPTERS:
-        figures, overlays = [], []
+        overlays, firsts = [], []
         for p in periods:
             results = []
             for name in names:
@@ -82,18 +92,24 @@ def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]
                 result = simulate(preset(name, duration=p))
                 runs.summaries[(name, p)] = result.summary
                 run_dir = out / "runs" / f"{name}-{p:g}s"
-                result.save(run_dir)
+                result.save(run_dir, formats=())
+                write_parquet(result.columns, run_dir / "timeseries.parquet", np.float32)
                 results.append(result)
-                for path in result.plot(run_dir):
-                    if Path(path).name == "uam.png" and p == periods[0]:
-                        figures.append((_rel(path, out), f"{name}, {p:g} s: the UAM at the end of the run"))
+                sets.append((result, run_dir))
+                if p == periods[0]:
+                    firsts.append((name, run_dir))
             path = out / "figures" / f"roll_{title.split()[1]}_{p:g}s.png"
             path.parent.mkdir(parents=True, exist_ok=True)
             roll_overlay(results, path)
             overlays.append((_rel(path, out), f"roll of every chapter {title.split()[1]} preset, {p:g} s figure-eight"))
-        sections.append(Section(title, "Each run's folder under runs/ holds its time series, summary, scenario and "
-                                       "the full figure set.", [metrics_table(runs, names, periods)],
+        figures = [(_rel(run_dir / "uam.png", out), f"{name}, {periods[0]:g} s: the UAM at the end of the run")
+                   for name, run_dir in firsts]
+        sections.append(Section(title, "Each run's folder under runs/ holds its time series (Parquet, "
+                                       "float32; `aerobalance run runs/<run>/scenario.toml` reruns it exactly), "
+                                       "summary, scenario and the full figure set.", [metrics_table(runs, names, periods)],
                                 overlays + figures))
+    progress("figure sets")
+    draw_sets(sets)
     return sections
 
 
@@ -323,7 +339,7 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     from .payload import PICK_CONFIGS
     from .presets import preset_names
     validated = ["initial-2r", "sliding-battery", "reaction-wheel", "arm-on-slider"] if quick else preset_names()
-    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 1 + 4 + len(PICK_CONFIGS) + len(validated)
+    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 2 + 4 + len(PICK_CONFIGS) + len(validated)
     bar = tqdm(total=total, disable=not show_progress, unit="run", desc="reproduce")
 
     def progress(label):

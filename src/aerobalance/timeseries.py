@@ -6,7 +6,8 @@ that reads back to the same double (``nan``/``inf`` as such), with the same byte
 a single ``%`` operation on a precomputed row pattern: about 0.5 µs per value, half of
 ``csv.writer``'s time and faster than numpy's ``astype(str)``. Parquet (pyarrow, imported only
 when asked) stores the doubles byte-stream split and zstd-compressed, the most compact of the
-four (≈ 60 % of the raw doubles, ≈ 27 % of the CSV); it is what the report keeps of its runs.
+four (≈ 75 % of the raw doubles, ≈ 30 % of the CSV: the last digits of a simulated double are
+noise to a compressor); the report keeps its runs as float32 Parquet (≈ 13 % of the CSV).
 """
 
 from __future__ import annotations
@@ -38,12 +39,16 @@ def write_csv(columns: dict[str, np.ndarray], path) -> Path:
     return path
 
 
-def write_parquet(columns: dict[str, np.ndarray], path) -> Path:
-    """``columns`` as one Parquet table (float64, byte-stream split, zstd)."""
+def write_parquet(columns: dict[str, np.ndarray], path, dtype=np.float64) -> Path:
+    """``columns`` as one Parquet table (byte-stream split, zstd).
+
+    ``dtype=np.float32`` keeps 7 significant digits in 40 % of the space, for series kept to be
+    looked at whose exact values a rerun of their ``scenario.toml`` gives back (the report's runs).
+    """
     import pyarrow as pa
     import pyarrow.parquet as pq
     path = Path(path)
-    pq.write_table(pa.table({k: np.asarray(v) for k, v in columns.items()}), path, compression="zstd",
+    pq.write_table(pa.table({k: np.asarray(v, dtype) for k, v in columns.items()}), path, compression="zstd",
                    use_dictionary=False, use_byte_stream_split=True)
     return path
 

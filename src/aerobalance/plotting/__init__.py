@@ -9,6 +9,8 @@ Units on the axes: mm for the UAV translation, degrees for the roll, SI elsewher
 from __future__ import annotations
 
 import math
+import multiprocessing
+import os
 from pathlib import Path
 
 import matplotlib
@@ -29,6 +31,10 @@ WHEEL_RADIUS = 0.04   # m, drawing only
 ARM_COLOUR, MECH_COLOUR, UAV_COLOUR = "tab:blue", "tab:orange", "0.25"
 # law kinds whose runs get moments.png (study §3.1–3.3)
 MOMENT_LAWS = ("reaction-wheel", "dynamic-slider", "zero-reaction-torque")
+# buckets per drawn time series, over one pixel column each of an 8 in panel at DPI (whose plot
+# area is ≈ 600 px wide): finer than the eye can resolve, and a 19 s run's 19,001 samples
+# become ≤ 2,000 points, which Agg draws ≈ 5× faster
+BUCKETS = 1000
 
 
 # --- shared helpers ----------------------------------------------------------------------------
@@ -50,15 +56,37 @@ def panels(n: int, heading: str, sharex: bool = True):
     return fig, list(axes[:, 0])
 
 
+def decimated(t, y, buckets: int = BUCKETS):
+    """``(t, y)`` cut into ``buckets`` runs of samples, each reduced to its minimum and maximum
+    (in time order), plus the ends and the samples past the last whole bucket.
+
+    Drawn at one bucket per pixel column or finer, the line covers the same pixels as the full
+    series: every peak and trough is kept. Short series and series with a non-finite value
+    (nothing to compare it with) come back whole.
+    """
+    t, y = np.asarray(t), np.asarray(y)
+    n = len(y)
+    if n <= 4 * buckets or not np.isfinite(y).all():
+        return t, y
+    k = n // buckets
+    whole = buckets * k
+    blocks = y[:whole].reshape(buckets, k)
+    starts = np.arange(buckets) * k
+    keep = np.unique(np.concatenate([blocks.argmin(1) + starts, blocks.argmax(1) + starts, [0, n - 1],
+                                     np.arange(whole, n)]))
+    return t[keep], y[keep]
+
+
 def series(ax, t, lines, ylabel: str, xlabel: str | None = "t (s)"):
-    """One time-series panel: ``lines`` is a list of (label, values[, style dict]).
+    """One time-series panel: ``lines`` is a list of (label, values[, style dict]), drawn
+    :func:`decimated`.
 
     Labels starting with ``_`` stay out of the legend; a single line gets no legend (the axis says it).
     """
     for line in lines:
         label, y = line[0], line[1]
         style = line[2] if len(line) > 2 else {}
-        ax.plot(t, y, label=label, **style)
+        ax.plot(*decimated(t, y), label=label, **style)
     return decorate(ax, ylabel, xlabel, legend=sum(not line[0].startswith("_") for line in lines) > 1)
 
 
@@ -333,7 +361,7 @@ def save(fig, path) -> Path:
     return path
 
 
-def figure_set(result, out_dir=None):
+def figure_set(result, out_dir=None, workers: int | None = None):
     """The study's figure set for one run.
 
     Parameters
@@ -341,14 +369,55 @@ def figure_set(result, out_dir=None):
     result : Result
     out_dir : path, optional
         Folder for the PNGs (created). None: return the figures instead.
+    workers : int, optional
+        Processes drawing the PNGs (default: one per core; see :func:`draw_sets`).
 
     Returns
     -------
     list of Path, or dict of {file name: matplotlib Figure} when ``out_dir`` is None.
     """
-    builders = figures(result)
     if out_dir is None:
-        return {name: build(result) for name, build in builders.items()}
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    return [save(build(result), out / name) for name, build in builders.items()]
+        return {name: build(result) for name, build in figures(result).items()}
+    return draw_sets([(result, out_dir)], workers)[0]
+
+
+_RUNS: list = []  # the runs :func:`draw_sets` hands to its forked workers (inherited, not pickled)
+
+
+def _draw(job) -> Path:
+    i, name = job
+    result, out = _RUNS[i]
+    return save(figures(result)[name](result), Path(out) / name)
+
+
+def _cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def draw_sets(runs, workers: int | None = None) -> list[list[Path]]:
+    """The figure sets of several runs, ``runs`` = [(result, out_dir)], as PNGs; one list of paths
+    per run, in :func:`figures` order.
+
+    Each figure is one job; ``workers`` processes (default: one per core) draw them, forked from
+    this one so that they start with matplotlib loaded and the results in memory. Where ``fork``
+    does not exist (Windows) or one worker is asked for, they are drawn here, one after another.
+    The PNGs are the same either way.
+    """
+    global _RUNS
+    for _, out in runs:
+        Path(out).mkdir(parents=True, exist_ok=True)
+    jobs = [(i, name) for i, (result, _) in enumerate(runs) for name in figures(result)]
+    workers = min(workers or _cores(), len(jobs))
+    _RUNS = list(runs)
+    try:
+        if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
+            with multiprocessing.get_context("fork").Pool(workers) as pool:
+                paths = pool.map(_draw, jobs, chunksize=1)
+        else:
+            paths = [_draw(job) for job in jobs]
+    finally:
+        _RUNS = []
+    out = [[] for _ in runs]
+    for (i, _), path in zip(jobs, paths):
+        out[i].append(path)
+    return out

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import decorate, finish, panels, save
+from . import decimated, decorate, finish, panels, save
 
 
 def roll_overlay(results, path=None):
@@ -18,8 +18,8 @@ def roll_overlay(results, path=None):
     peaks = []
     for r in results:
         roll = np.degrees(r["roll"])
-        lin.plot(r.t, roll, label=r.scenario.name)
-        log.plot(r.t, np.abs(roll), label=r.scenario.name)
+        lin.plot(*decimated(r.t, roll), label=r.scenario.name)
+        log.plot(*decimated(r.t, np.abs(roll)), label=r.scenario.name)
         peaks.append(np.max(np.abs(roll)) if len(roll) else 0.0)
     decorate(lin, "roll φ (deg)", None)
     decorate(log, "|roll φ| (deg), log scale")

@@ -5,24 +5,45 @@
 >>> r.summary["max_abs_roll_deg"]  # doctest: +SKIP
 """
 
+import sys
+import types
+from importlib import import_module
+
 from ._version import __version__
 
-# the public names load on first use (PEP 562): ``import aerobalance`` and the CLI's ``list`` and
-# ``--help`` do not pay for numba, scipy or the compiled loop
+# the public names load on first use: ``import aerobalance`` and the CLI's ``list`` and ``--help``
+# do not pay for numba, scipy or the compiled loop
 _PUBLIC = {"Model": "model", "Result": "results", "Scenario": "scenario", "load": "scenario", "loads": "scenario",
-           "preset": "presets", "preset_names": "presets", "simulate": "simulate"}
+           "preset": "presets", "preset_names": "presets"}
 
 __all__ = ["Model", "Result", "Scenario", "load", "loads", "preset", "preset_names", "simulate", "__version__"]
 
 
-def __getattr__(name):
-    if name not in _PUBLIC:
-        raise AttributeError(f"module 'aerobalance' has no attribute {name!r}")
-    from importlib import import_module
-    value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
-    globals()[name] = value
-    return value
+class _Package(types.ModuleType):
+    """This package's module type: the public names load on first access.
+
+    ``simulate`` is a property because it shares its name with the submodule
+    ``aerobalance.simulate``, which the import system binds on the package once imported; the
+    property keeps ``aerobalance.simulate`` the function either way.
+    """
+
+    def __getattr__(self, name):
+        if name not in _PUBLIC:
+            raise AttributeError(f"module 'aerobalance' has no attribute {name!r}")
+        value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
+        setattr(self, name, value)
+        return value
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(__all__))
+
+    @property
+    def simulate(self):
+        return import_module(".simulate", __name__).simulate
+
+    @simulate.setter
+    def simulate(self, submodule):
+        pass  # the import system binding the submodule: the function stays
 
 
-def __dir__():
-    return sorted(set(globals()) | set(_PUBLIC))
+sys.modules[__name__].__class__ = _Package

@@ -1,10 +1,12 @@
 """A run's time series as files: ``timeseries.csv`` (the default), ``.npz``, ``.parquet``, ``.mat``.
 
-Every format keeps every bit. The CSV writes each float as Python's ``repr``, the shortest text
-that reads back to the same double (``nan``/``inf`` as such), with the same bytes as
-0.1.0's ``csv.writer`` output (header row, ``\\r\\n`` line ends), formatted one row at a time by
-a single ``%`` operation on a precomputed row pattern: about 0.5 µs per value, half of
-``csv.writer``'s time and faster than numpy's ``astype(str)``. Parquet (pyarrow, imported only
+Every format keeps every bit. The CSV writes each float as its shortest text that reads back to
+the same double, in 0.1.0's layout (a header row, CR LF line ends). orjson formats the whole
+table in one C call (Ryu's shortest round trip; about 0.1 µs per value, a sixth of Python's
+``repr`` in ``csv.writer``, and no pyarrow to import); its text differs from ``repr`` only in how
+some exponents look (``0.00001`` for ``1e-05``, ``1e-7`` for ``1e-07``): the same numbers. JSON
+has no NaN or infinity, so a table holding one is written as 0.1.0 wrote it, ``repr`` per value
+(``nan``, ``inf``), one ``%`` operation per row. Parquet (pyarrow, imported only
 when asked) stores the doubles byte-stream split and zstd-compressed, the most compact of the
 four (≈ 75 % of the raw doubles, ≈ 30 % of the CSV: the last digits of a simulated double are
 noise to a compressor); the report keeps its runs as float32 Parquet (≈ 13 % of the CSV).
@@ -26,16 +28,25 @@ def check_formats(formats) -> None:
             raise ValueError(f"format: must be one of {', '.join(FORMATS)}, got {fmt!r}")
 
 
+def _rows_text(table: np.ndarray) -> bytes:
+    """The rows of a 2-D float table as CSV text, each value its shortest exact form."""
+    if np.isfinite(table).all():
+        import orjson
+        text = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)  # b"[[a,b],[c,d]]"
+        return text[2:-2].replace(b"],[", b"\r\n") + b"\r\n"
+    pattern = ",".join(["%r"] * table.shape[1])
+    return ("\r\n".join([pattern % tuple(row) for row in table.tolist()]) + "\r\n").encode()
+
+
 def write_csv(columns: dict[str, np.ndarray], path) -> Path:
-    """``columns`` (equal-length 1-D arrays) as CSV, one column each, floats exact (``repr``)."""
+    """``columns`` (equal-length 1-D arrays) as CSV, one column each, every float exact."""
     path = Path(path)
     names = list(columns)
-    rows = np.column_stack([np.asarray(columns[k], float) for k in names]).tolist() if names else []
-    pattern = ",".join(["%r"] * len(names))
-    with open(path, "w", newline="") as fh:
-        fh.write(",".join(names) + "\r\n")
-        if rows:
-            fh.write("\r\n".join([pattern % tuple(row) for row in rows]) + "\r\n")
+    table = np.column_stack([np.asarray(columns[k], float) for k in names]) if names else np.zeros((0, 0))
+    with open(path, "wb") as fh:
+        fh.write((",".join(names) + "\r\n").encode())
+        if table.size:
+            fh.write(_rows_text(np.ascontiguousarray(table)))
     return path
 
 

@@ -30,11 +30,12 @@ def add(sub):
 
 def bench_process(args) -> int:
     import json
+    import sys
     from pathlib import Path
 
     from ..process_bench import markdown, measure
     keys = [k.strip() for k in args.only.split(",") if k.strip()] if args.only else None
-    result = measure(keys, repeat=args.repeat)
+    result = measure(keys, repeat=args.repeat, progress=lambda line: print(line, file=sys.stderr, flush=True))
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
     print(markdown(result), end="")

@@ -31,9 +31,9 @@ WHEEL_RADIUS = 0.04   # m, drawing only
 ARM_COLOUR, MECH_COLOUR, UAV_COLOUR = "tab:blue", "tab:orange", "0.25"
 # law kinds whose runs get moments.png (study §3.1–3.3)
 MOMENT_LAWS = ("reaction-wheel", "dynamic-slider", "zero-reaction-torque")
-# buckets per drawn time series, over one pixel column each of an 8 in panel at DPI (whose plot
-# area is ≈ 600 px wide): finer than the eye can resolve, and a 19 s run's 19,001 samples
-# become ≤ 2,000 points, which Agg draws ≈ 5× faster
+# buckets per drawn time series, more than the ≈ 600 pixel columns of an 8 in panel's plot area
+# at DPI: finer than the eye can resolve; a 19 s run's 19,001 samples become ≤ 2,000 points a
+# line, and a long run's figure costs what a short one's does
 BUCKETS = 1000
 
 

@@ -13,7 +13,8 @@ import dataclasses
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aerobalance.cli import main
 from aerobalance.plotting import decimated, draw_sets, figure_set, figures

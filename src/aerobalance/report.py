@@ -104,10 +104,9 @@ def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]
             overlays.append((_rel(path, out), f"roll of every chapter {title.split()[1]} preset, {p:g} s figure-eight"))
         figures = [(_rel(run_dir / "uam.png", out), f"{name}, {periods[0]:g} s: the UAM at the end of the run")
                    for name, run_dir in firsts]
-        sections.append(Section(title, "Each run's folder under runs/ holds its time series (Parquet, "
-                                       "float32; `aerobalance run runs/<run>/scenario.toml` reruns it exactly), "
-                                       "summary, scenario and the full figure set.", [metrics_table(runs, names, periods)],
-                                overlays + figures))
+        text = ("Each run's folder under runs/ holds its time series (Parquet, float32; `aerobalance run "
+                "runs/<run>/scenario.toml` reruns it exactly), summary, scenario and the full figure set.")
+        sections.append(Section(title, text, [metrics_table(runs, names, periods)], overlays + figures))
     progress("figure sets")
     draw_sets(sets)
     return sections

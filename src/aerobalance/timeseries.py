@@ -21,11 +21,12 @@ import numpy as np
 FORMATS = ("csv", "npz", "parquet", "mat")
 
 
-def check_formats(formats) -> None:
-    """One-line error for an unknown format name."""
+def check_formats(formats) -> tuple[str, ...]:
+    """The output formats, or a one-line error naming the first unknown one."""
     for fmt in formats:
         if fmt not in FORMATS:
             raise ValueError(f"format: must be one of {', '.join(FORMATS)}, got {fmt!r}")
+    return tuple(formats)
 
 
 def _rows_text(table: np.ndarray) -> bytes:

@@ -17,7 +17,7 @@ def test_process_bench_writes_json_and_the_markdown_table(tmp_path, capsys):
     assert list(result["targets"]) == ["list", "help"]  # in the table's order, whatever --only says
     for row in result["targets"].values():
         assert len(row["runs_s"]) == 1 and row["median_s"] == row["runs_s"][0] > 0
-        assert row["reference_ratio"] == row["median_s"] / result["reference"]["median_s"]
+        assert row["reference_ratio"] == row["median_s"] / row["reference_s"] and len(row["reference_runs_s"]) == 1
     table = capsys.readouterr().out
     assert table == markdown(result)
     assert "| `--help` |" in table and 'python -c "import numpy, numba"' in table

@@ -1,8 +1,9 @@
 """Commands timed as whole processes (``aerobalance bench --process``; issue 22's targets table).
 
 Each command runs as a fresh interpreter, the way a user starts it, several times; the median
-wall time counts. ``python -c "import numpy, numba"`` is timed the same way as the floor every
-command that simulates pays. The first run after install is timed with an empty numba cache
+wall time counts. ``python -c "import numpy, numba"``, the floor every command that simulates
+pays, is timed just before each repetition of each command, so that a command's ratio to it
+holds on a machine whose load changes while the benchmark runs. The first run after install is timed with an empty numba cache
 (``NUMBA_CACHE_DIR`` set to a new folder for each repetition); every other command runs after an
 untimed warm-up, with the cache the installation uses. :func:`measure` returns plain data
 (JSON-ready), :func:`markdown` renders it as the README's speed table.
@@ -80,18 +81,23 @@ def _time(args: list[str], env: dict) -> float:
 
 
 def time_target(target: Target, repeat: int, work: Path) -> dict:
-    """Median wall time of ``repeat`` whole-process runs of one target (and the MB it writes)."""
-    runs, megabytes = [], 0.0
+    """Median wall time of ``repeat`` whole-process runs of one target (and the MB it writes),
+    each just after a run of the reference."""
+    runs, reference, megabytes = [], [], 0.0
     for i in range(repeat + (0 if target.cold else 1)):
         out = work / f"{target.key}-{i}"
         env = dict(os.environ)
         if target.cold:
             env["NUMBA_CACHE_DIR"] = str(work / f"numba-cache-{i}")
+        before = _time(list(REFERENCE), dict(os.environ))
         seconds = _time(["-c", CLI, *(a.format(out=out) for a in target.argv)], env)
         if target.cold or i > 0:  # the first cached repetition only warms the cache and the OS
             runs.append(seconds)
+            reference.append(before)
             megabytes = _folder_mb(out)
-    return {"label": target.label, "argv": list(target.argv), "runs_s": runs, "median_s": statistics.median(runs),
+    median, ref = statistics.median(runs), statistics.median(reference)
+    return {"label": target.label, "argv": list(target.argv), "runs_s": runs, "median_s": median,
+            "reference_runs_s": reference, "reference_s": ref, "reference_ratio": median / ref,
             "written_mb": megabytes, "target_s": target.target_s, "target_mb": target.target_mb,
             "reference_ratio_target": target.reference_ratio}
 
@@ -103,19 +109,16 @@ def measure(keys=None, repeat: int = 5, progress=print) -> dict:
     if unknown:
         raise ValueError(f"--only: must name targets among {', '.join(t.key for t in TARGETS)}, "
                          f"got {', '.join(sorted(unknown))}")
-    result = {"machine": machine(), "repeat": repeat}
+    result = {"machine": machine(), "repeat": repeat, "targets": {}}
     with tempfile.TemporaryDirectory(prefix="aerobalance-bench-") as tmp:
-        work = Path(tmp)
-        ref = [_time(list(REFERENCE), dict(os.environ)) for _ in range(repeat + 1)][1:]
-        result["reference"] = {"label": 'python -c "import numpy, numba"', "runs_s": ref,
-                               "median_s": statistics.median(ref)}
-        progress(f"reference: {result['reference']['median_s']:.2f} s")
-        result["targets"] = {}
         for target in chosen:
-            row = time_target(target, repeat, work)
-            row["reference_ratio"] = row["median_s"] / result["reference"]["median_s"]
+            row = time_target(target, repeat, Path(tmp))
             result["targets"][target.key] = row
-            progress(f"{target.key}: {row['median_s']:.2f} s (median of {repeat}), {row['written_mb']:.1f} MB")
+            progress(f"{target.key}: {row['median_s']:.2f} s (median of {repeat}; the import alongside "
+                     f"{row['reference_s']:.2f} s), {row['written_mb']:.1f} MB")
+    every = [s for row in result["targets"].values() for s in row["reference_runs_s"]]
+    result["reference"] = {"label": 'python -c "import numpy, numba"', "runs_s": every,
+                           "median_s": statistics.median(every) if every else None}
     return result
 
 
@@ -134,10 +137,10 @@ def markdown(result: dict) -> str:
     ref = result["reference"]
     lines = [f"Whole-process wall times, median of {result['repeat']} runs (`aerobalance bench --process`) on "
              f"{m['cores']} cores of {m['cpu']} ({m['system']}, Python {m['python']}, numba {m['numba']}; "
-             f"1-min load {m['load_average_1min']:g} at the start). `{ref['label']}` takes "
-             f"{ref['median_s']:.2f} s.", "",
+             f"1-min load {m['load_average_1min']:g} at the start). `{ref['label']}`, timed before each run "
+             f"of each command, takes {ref['median_s']:.2f} s (median).", "",
              "| command | median (s) | × the import | written (MB) | target |", "|---|---|---|---|---|"]
     for row in result["targets"].values():
-        lines.append(f"| {row['label']} | {row['median_s']:.2f} | {row['reference_ratio']:.1f} | "
+        lines.append(f"| {row['label']} | {row['median_s']:.2f} | {row['reference_ratio']:.2f} | "
                      f"{row['written_mb']:.1f} | {_target_text(row)} |")
     return "\n".join(lines) + "\n"

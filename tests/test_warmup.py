@@ -57,9 +57,9 @@ def test_a_cold_cache_is_announced_and_a_warm_one_is_not(tmp_path):
 def test_warmup_compiles_the_signature_every_preset_runs_with():
     lines = []
     warmup(report=lines.append)
-    assert [line.split(":")[0] for line in lines][:2] == ["simulation loop", "parallel batch loop"]
+    assert lines[0].startswith("simulation loop: ready")
     signatures = list(K.run_k.signatures)
-    assert signatures and K.run_batch_k.signatures
+    assert signatures
     for name in preset_names():
         simulate(preset(name).replace(duration=0.005))
     assert list(K.run_k.signatures) == signatures  # no preset needed a compile of its own

@@ -72,9 +72,10 @@ stage = njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wr
 no_wrapper = njit(cache=True, nogil=True, no_cpython_wrapper=True)  # compiled code's own helpers
 
 # entry point -> (what the user is told is compiling, s a cold compile takes on a quiet 2-core
-# Xeon (`aerobalance bench --process`, "first run after install"; `aerobalance warmup` prints
-# each), rounded up); the other compiled functions take under a second each and compile unannounced
-ENTRY_POINTS = {"run_k": ("the simulation loop", 15)}
+# Xeon: `aerobalance bench --process`, "first run after install", gave a median of 93 s with the
+# machine loaded to twice the quiet import time, so ≈ 50 s quiet); the other compiled functions
+# take under a second each and compile unannounced
+ENTRY_POINTS = {"run_k": ("the simulation loop", 50)}
 
 
 class CompileNotice(event.Listener):

@@ -7,9 +7,15 @@
 
 import sys
 import types
+from collections.abc import Callable
 from importlib import import_module
+from typing import TYPE_CHECKING
 
 from ._version import __version__
+
+if TYPE_CHECKING:
+    from .results import Result
+    from .scenario import Scenario
 
 # the public names load on first use: ``import aerobalance`` and the CLI's ``list`` and ``--help``
 # do not pay for numba, scipy or the compiled loop
@@ -27,22 +33,22 @@ class _Package(types.ModuleType):
     property keeps ``aerobalance.simulate`` the function either way.
     """
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> object:
         if name not in _PUBLIC:
             raise AttributeError(f"module 'aerobalance' has no attribute {name!r}")
         value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
         setattr(self, name, value)
         return value
 
-    def __dir__(self):
+    def __dir__(self) -> list[str]:
         return sorted(set(super().__dir__()) | set(__all__))
 
     @property
-    def simulate(self):
+    def simulate(self) -> "Callable[[Scenario], Result]":
         return import_module(".simulate", __name__).simulate
 
     @simulate.setter
-    def simulate(self, submodule):
+    def simulate(self, submodule: object) -> None:
         pass  # the import system binding the submodule: the function stays
 
 

@@ -3,9 +3,9 @@
 Each command runs as a fresh interpreter, the way a user starts it, several times; the median
 wall time counts. ``python -c "import numpy, numba"``, the floor every command that simulates
 pays, is timed just before each repetition of each command, so that a command's ratio to it
-holds on a machine whose load changes while the benchmark runs. The first run after install is timed with an empty numba cache
-(``NUMBA_CACHE_DIR`` set to a new folder for each repetition); every other command runs after an
-untimed warm-up, with the cache the installation uses. :func:`measure` returns plain data
+holds on a machine whose load changes while the benchmark runs. The first run after install is
+timed with an empty numba cache (``NUMBA_CACHE_DIR`` set to a new folder for each repetition);
+every other command runs after an untimed warm-up, with the cache the installation uses. :func:`measure` returns plain data
 (JSON-ready), :func:`markdown` renders it as the README's speed table.
 """
 

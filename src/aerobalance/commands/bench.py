@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 MUJOCO_STEPS = 1000
 # (key, header, format) of a row of the per-preset table (aerobalance.tables)
 COLUMNS = (("preset", "preset", None), ("steps", "steps", None), ("first_call_s", "first s", "{:.3f}"),
@@ -15,12 +14,32 @@ def add(sub):
     p = sub.add_parser("bench", help="µs per simulated step, ours and MuJoCo's (Euler, RK4), as ratios")
     p.add_argument("presets", nargs="*", help="presets (default: all)")
     p.add_argument("--duration", type=float, default=19.0, help="figure-eight period, s")
-    p.add_argument("--repeat", type=int, default=5, help="timed repetitions (the best counts)")
+    p.add_argument("--repeat", type=int, default=5,
+                   help="timed repetitions (the best counts; with --process the median)")
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rollouts")
     p.add_argument("--sweep", metavar="SPEC", help="instead: time a whole sweep (e.g. "
                    "examples/sweeps/benchmark_1000.toml) and split one run into its stages")
     p.add_argument("--workers", type=int, help="sweep processes (default: all cores)")
+    p.add_argument("--process", action="store_true", help="instead: time commands as whole processes "
+                   "(first run after install, cached run, list, --help, reproduce), median of --repeat runs")
+    p.add_argument("--only", metavar="KEYS", help="with --process: comma-separated targets "
+                   "(compile, run, run_figures, list, help, reproduce; default all)")
+    p.add_argument("--json", metavar="FILE", help="with --process: also write the figures as JSON")
     p.set_defaults(func=bench)
+
+
+def bench_process(args) -> int:
+    import json
+    import sys
+    from pathlib import Path
+
+    from ..process_bench import markdown, measure
+    keys = [k.strip() for k in args.only.split(",") if k.strip()] if args.only else None
+    result = measure(keys, repeat=args.repeat, progress=lambda line: print(line, file=sys.stderr, flush=True))
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+    print(markdown(result), end="")
+    return 0
 
 
 def bench_sweep(args) -> int:
@@ -40,6 +59,10 @@ def bench_sweep(args) -> int:
 
 
 def bench(args) -> int:
+    if args.repeat < 1:
+        raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
+    if args.process:
+        return bench_process(args)
     if args.sweep:
         return bench_sweep(args)
     import time
@@ -50,8 +73,6 @@ def bench(args) -> int:
     from ..presets import preset, preset_names
     from ..tables import header, row
     names = args.presets or preset_names()
-    if args.repeat < 1:
-        raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
     t0 = time.perf_counter()
     time_scenario(preset(names[0], duration=args.duration), repeat=1)
     print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")

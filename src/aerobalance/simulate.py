@@ -9,8 +9,10 @@ criterion ends with that named cause and keeps its data up to there.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -21,18 +23,23 @@ from .balancing import gravity_moment, law_code
 from .balancing.base import split_params
 from .balancing.hooks import plugin_tables
 from .balancing.registry import MAX_PLUGINS, plugins
-from .model.compiled import body_mask
+from .model.compiled import CompiledModel, body_mask
 from .model.core import ModelError
 from .results import Result
 from .run_data import law_tables
 from .scenario import Scenario, SetTable
+from .trajectories import Trajectory
+
+
+# what one kernel run returns: (log rows, cause code, detail (joint index or -1), condition number)
+KernelRun = tuple[np.ndarray, int, int, float]
 
 
 @dataclass(frozen=True)
 class CompiledScenario:
     """Everything the kernel reads, as arrays (see :func:`aerobalance.kernel.run_k`)."""
 
-    cm: object
+    cm: CompiledModel
     law_i: np.ndarray
     law_f: np.ndarray
     sets: np.ndarray
@@ -70,15 +77,15 @@ def solve_start(scenario: Scenario) -> np.ndarray:
     free = np.array([3 + i for i in range(model.n_joints) if i not in fixed], int)
     ee = np.asarray(scenario.start.ee, float)
 
-    def full(x):
+    def full(x: np.ndarray) -> np.ndarray:
         q = q_guess.copy()
         q[free] = x
         return q
 
-    latest = {}  # x and f of the latest residual evaluation
+    latest: dict[str, np.ndarray] = {}  # x and f of the latest residual evaluation
     step = np.finfo(float).eps ** 0.5
 
-    def residuals(x):
+    def residuals(x: np.ndarray) -> np.ndarray:
         q = full(x)
         res = list(kin.point_position(model, q, point.body, point.position) - ee)
         for law in scenario.laws:
@@ -86,7 +93,7 @@ def solve_start(scenario: Scenario) -> np.ndarray:
         latest.update(x=x.copy(), f=np.asarray(res))
         return latest["f"]
 
-    def jacobian(x):
+    def jacobian(x: np.ndarray) -> np.ndarray:
         # scipy's '2-point' differences step for step (same bits), without its ≈ 70 µs per call;
         # least_squares asks for J where it has just evaluated f
         f0 = latest["f"] if (x == latest["x"]).all() else residuals(x)
@@ -111,7 +118,7 @@ def solve_start(scenario: Scenario) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def _sampled(trajectory, dt: float, n_steps: int):
+def _sampled(trajectory: Trajectory, dt: float, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
     """The trajectory's offsets and velocities on the time grid, sampled once per (trajectory,
     Δt, steps): a sweep that leaves the trajectory alone does not resample it every run."""
     pos, vel, _ = trajectory.sample(np.arange(n_steps + 1) * dt)
@@ -207,7 +214,7 @@ def log_shape(cs: CompiledScenario) -> tuple[int, int]:
     return int(cs.ipar[L.I_NSTEPS]) + 1, K.NCOL + 4 * cs.cm.n_joints
 
 
-def run_compiled(cs: CompiledScenario, out: np.ndarray | None = None):
+def run_compiled(cs: CompiledScenario, out: np.ndarray | None = None) -> KernelRun:
     """Run the kernel on a compiled scenario: (log rows, cause code, detail, cond).
 
     ``out`` is a flat log buffer of at least rows × columns (:func:`log_shape`) to reuse, say
@@ -215,11 +222,11 @@ def run_compiled(cs: CompiledScenario, out: np.ndarray | None = None):
     """
     rows, cols = log_shape(cs)
     out = np.zeros((rows, cols)) if out is None else out[:rows * cols].reshape(rows, cols)
-    logged, cause, detail, cond = K.run_k(*cs.kernel_args(), out, cs.plugins)
+    logged, cause, detail, cond = K.run_k(*cs.kernel_args(), out, cs.plugins)  # type: ignore[call-arg]
     return out[:logged], cause, detail, cond
 
 
-def run_batch(compiled: list[CompiledScenario], threads: int | None = None) -> list[tuple]:
+def run_batch(compiled: list[CompiledScenario], threads: int | None = None) -> list[KernelRun]:
     """Run compiled scenarios in parallel threads (the loop releases the GIL), one per core.
 
     Returns per run (log, cause code, detail index, condition number), exactly as
@@ -260,7 +267,8 @@ class Runner:
         ``summary``): the benchmark times the stages there.
     """
 
-    def __init__(self, inverse_dynamics: bool = True, start=None, lap=None):
+    def __init__(self, inverse_dynamics: bool = True, start: Callable[[Scenario], np.ndarray] | None = None,
+                 lap: Callable[[str], None] | None = None):
         self.inverse_dynamics = inverse_dynamics
         self.start = start or solve_start
         self.lap = lap or _no_lap
@@ -275,13 +283,13 @@ class Runner:
         self.lap("compile")
         return q0, cs
 
-    def run(self, cs: CompiledScenario, out: np.ndarray | None = None):
+    def run(self, cs: CompiledScenario, out: np.ndarray | None = None) -> KernelRun:
         """The kernel on one compiled scenario: (log, cause code, detail, cond), as :func:`run_compiled`."""
         run = run_compiled(cs, out)
         self.lap("kernel")
         return run
 
-    def summarize(self, scenario: Scenario, q0, run) -> Result:
+    def summarize(self, scenario: Scenario, q0: np.ndarray, run: KernelRun) -> Result:
         """The :class:`Result` of a kernel run (its columns are views into the run's log)."""
         data, cause, detail, cond = run
         result = Result.from_log(scenario, q0, data, K.CAUSES[cause], detail, cond, self.inverse_dynamics)
@@ -302,7 +310,7 @@ class Runner:
         return self.summarize(scenario, q0, self.run(cs, self._log)).summary
 
     def runs(self, compiled: list[CompiledScenario], parallel: bool = False, chunk: int = 0,
-             progress: bool | None = False, keep=None) -> list:
+             progress: bool | None = False, keep: Callable[[KernelRun], Any] | None = None) -> list:
         """Run many compiled scenarios: one after the other, or ``chunk`` at a time in one parallel
         call (:func:`run_batch`; 0: 8 per core); the same numbers either way.
 

@@ -34,11 +34,16 @@ from __future__ import annotations
 
 import dataclasses
 from collections import namedtuple
-from typing import Any, ClassVar, NamedTuple, get_type_hints
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple, cast, get_type_hints
+
+import numpy as np
 
 from ..layout import LAW_FLOAT_SLOTS, LAW_INT_SLOTS, LAW_ROWS
-from ..model.core import Model, field_error
+from ..model.core import Body, Model, field_error
 from ..model.io import dataclass_from_dict, dataclass_to_dict
+
+if TYPE_CHECKING:  # the scenario imports the laws
+    from ..scenario import Scenario, SetTable
 
 
 def slots(params: type[NamedTuple]) -> Any:
@@ -60,7 +65,8 @@ def slots(params: type[NamedTuple]) -> Any:
     if LAW_ROWS + 1 + ints > LAW_INT_SLOTS or floats > LAW_FLOAT_SLOTS:
         raise TypeError(f"{params.__qualname__}: at most {LAW_INT_SLOTS - LAW_ROWS - 1} int and "
                         f"{LAW_FLOAT_SLOTS} float parameters")
-    return namedtuple(f"{params.__name__}Slots", params._fields)(*index)
+    # a named tuple type made from the record's fields at run time (mypy wants literal names)
+    return cast(Any, namedtuple)(f"{params.__name__}Slots", params._fields)(*index)
 
 
 def split_params(params: NamedTuple) -> tuple[list[int], list[float]]:
@@ -89,20 +95,20 @@ class BalancingLaw:
     after_solve: ClassVar[Any] = None
     after_dynamics: ClassVar[Any] = None
 
-    def validate(self, model: Model, sets) -> None:  # contract 3
+    def validate(self, model: Model, sets: SetTable) -> None:  # contract 3
         pass
 
-    def compile(self, model: Model, sets) -> NamedTuple:  # contract 4
+    def compile(self, model: Model, sets: SetTable) -> Any:  # contract 4: a Params record
         raise NotImplementedError
 
-    def start_residuals(self, model: Model, q, sets) -> list[float]:  # contract 6
+    def start_residuals(self, model: Model, q: np.ndarray, sets: SetTable) -> list[float]:  # contract 6
         return []
 
-    def cancelled_static_moment(self, model: Model, q, sets) -> float:  # contract 7
+    def cancelled_static_moment(self, model: Model, q: np.ndarray, sets: SetTable) -> float:  # contract 7
         return 0.0
 
     @classmethod
-    def example(cls):
+    def example(cls) -> Scenario | None:
         """A scenario that uses the law, for the conformance suite; None: the first preset that
         uses it (a plug-in, which no preset uses, returns its own)."""
         return None
@@ -117,7 +123,7 @@ class BalancingLaw:
 
     # --- helpers for subclasses -------------------------------------------------------------
     @staticmethod
-    def joint_of(model: Model, joint: str, allowed_types: tuple[str, ...], path: str):
+    def joint_of(model: Model, joint: str, allowed_types: tuple[str, ...], path: str) -> Body:
         if joint not in model.joint_names:
             raise field_error(f"{path}.joint", f"one of {list(model.joint_names)}", joint)
         body = model.joint_body(joint)

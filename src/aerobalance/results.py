@@ -161,14 +161,16 @@ class Result:
 
     # --- output -----------------------------------------------------------------------------------
     def save(self, out_dir: str | Path, formats: Sequence[str] = ("csv",)) -> Path:
-        """Write timeseries.(csv|npz|parquet|mat), summary.json, scenario.toml and model.json to out_dir."""
+        """Write timeseries.(csv|npz|parquet|mat), scenario.toml, model.json and, last, summary.json
+        (the marker of a complete run; strict JSON, see :func:`aerobalance.outputs.strict_json`)."""
+        from .outputs import strict_json
         out = Path(out_dir)
         check_formats(formats)
         out.mkdir(parents=True, exist_ok=True)
         write_timeseries(self.columns, out, formats)
-        (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
         self.scenario.save(out / "scenario.toml")
         (out / "model.json").write_text(json.dumps(model_description(self.model), indent=2) + "\n")
+        (out / "summary.json").write_text(strict_json(self.summary, indent=2) + "\n")
         return out
 
     def plot(self, out_dir: str | Path | None = None) -> list[Figure] | list[Path]:

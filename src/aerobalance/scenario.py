@@ -16,6 +16,7 @@ from typing import Any
 
 import tomli_w
 
+from . import schema
 from .balancing import BalancingLaw, law_from_dict
 from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
 from .model.io import dataclass_from_dict
@@ -44,11 +45,11 @@ class Controller:
     feedforward: bool = True
 
 
-SOLVERS = ("exact", "weighted-min-norm", "damped-least-squares")
+SOLVERS = schema.SCENARIO["solver"]["method"].choices
 # 'euler': the study's explicit first-order scheme (forces at q_k, positions from q̇_k);
 # 'symplectic': the position-dependent gravity moments taken at q_{k+1}, so undamped modes
 # (the arm on the slider's 3.4 Hz one) neither grow nor decay (docs/design.md: small residuals, docs/equations.md)
-SCHEMES = ("euler", "symplectic")
+SCHEMES = schema.SCENARIO["scheme"].choices
 
 
 @dataclass(frozen=True)
@@ -149,12 +150,9 @@ class Scenario:
     description: str = ""
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.dt, (int, float)) and 0 < self.dt <= 0.1):
-            raise field_error("dt", "in (0, 0.1] s", self.dt)
-        if self.duration is not None and not (isinstance(self.duration, (int, float)) and self.duration > 0):
-            raise field_error("duration", "> 0 s", self.duration)
-        if self.scheme not in SCHEMES:
-            raise field_error("scheme", f"one of {', '.join(SCHEMES)}", self.scheme)
+        for key in ("dt", "duration", "scheme", "tracking_gain"):
+            if getattr(self, key) is not None:
+                schema.SCENARIO[key].check(key, getattr(self, key))
         if self.solver.method not in SOLVERS:
             raise field_error("solver.method", f"one of {', '.join(SOLVERS)}", self.solver.method)
         if self.solver.damping < 0:
@@ -177,6 +175,7 @@ class Scenario:
         sets = SetTable(self.model, self.bodies)
         for law in self.laws:
             law.validate(self.model, sets)
+        schema.check_relations(self)
 
     @property
     def run_duration(self) -> float:
@@ -230,8 +229,9 @@ _SCENARIO_KEYS = {"name", "description", "dt", "duration", "scheme", "tracking_g
 
 
 def scenario_from_dict(d: dict[str, Any]) -> Scenario:
-    """Build a :class:`Scenario` from its TOML table, checking every key."""
+    """Build a :class:`Scenario` from its TOML table, checking every key and value (:mod:`.schema`)."""
     check_keys("scenario", d, _SCENARIO_KEYS)
+    schema.check_scenario_dict(d)
     if "model" not in d:
         raise field_error("model", "a [model] table", None)
     ctrl = d.get("controller", {})
@@ -270,11 +270,7 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
 
 def load(path: str | Path) -> Scenario:
     """Read a scenario TOML file."""
-    try:
-        d = tomllib.loads(Path(path).read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise field_error(str(path), "valid TOML", str(exc)) from None
-    return scenario_from_dict(d)
+    return scenario_from_dict(schema.read_toml(path))
 
 
 def loads(text: str) -> Scenario:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 
@@ -16,8 +17,38 @@ def scenario_arg(value: str, duration: float | None = None):
         return preset(value, duration=duration or 19.0)
     path = Path(value)
     if path.suffix == ".toml" or path.exists():
-        if not path.exists():
-            raise FileNotFoundError(f"scenario file {value} does not exist")
         scenario = load(path)
         return scenario.replace(duration=duration) if duration else scenario
     raise ValueError(f"scenario: must be a preset ({', '.join(preset_names())}) or a .toml file, got {value!r}")
+
+
+def checked(spec, convert=float):
+    """An argparse ``type`` that converts a flag's text and checks it against a schema
+    :class:`~aerobalance.schema.Field` (so a flag and the scenario field it sets share one range)."""
+    from ..model.core import ModelError
+
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be {spec.allowed()}, got {text!r}") from None
+        try:
+            spec.check("", value)
+        except ModelError as exc:
+            raise argparse.ArgumentTypeError(str(exc).removeprefix(": ")) from None
+        return value
+
+    parse.__name__ = spec.kind  # argparse names the type in its messages
+    return parse
+
+
+def seconds(high: float = 1e6):
+    """The type of a ``--duration``-like flag: a finite number of seconds in (0, high]."""
+    from ..schema import Field
+    return checked(Field("number", "s", 0.0, high, open_low=True))
+
+
+def add_force(p) -> None:
+    p.add_argument("--force", action="store_true",
+                   help="replace a non-empty --out that does not hold an earlier run (an earlier run's "
+                        "folder is always replaced as a whole)")

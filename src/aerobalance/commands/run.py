@@ -4,30 +4,36 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import scenario_arg
+from . import add_force, scenario_arg, seconds
 
 
 def add(sub):
     p = sub.add_parser("run", help="simulate a preset or a scenario file")
     p.add_argument("scenario", help="preset name or scenario .toml")
-    p.add_argument("--out", default=None, help="output folder (default out/<name>)")
-    p.add_argument("--duration", type=float, default=None, help="figure-eight period / run length, s")
+    p.add_argument("--out", default=None,
+                   help="output folder (default out/<name>); written in full or not at all: the run goes "
+                        "to a temporary folder beside it, renamed into place when complete")
+    p.add_argument("--duration", type=seconds(), default=None, help="figure-eight period / run length, s")
     p.add_argument("--format", default="csv", help="comma-separated: csv (default), npz, parquet, mat")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    add_force(p)
     p.set_defaults(func=run)
     q = sub.add_parser("list", help="list the presets")
     q.set_defaults(func=list_presets)
 
 
 def run(args) -> int:
+    from ..outputs import default_folder, staged_folder
+    from ..timeseries import check_formats
     from ..simulate import simulate
+    formats = check_formats(tuple(f.strip() for f in args.format.split(",") if f.strip()) or ("",))
     scenario = scenario_arg(args.scenario, args.duration)
-    formats = tuple(f.strip() for f in args.format.split(",") if f.strip())
-    result = simulate(scenario)
-    out = Path(args.out or Path("out") / scenario.name)
-    result.save(out, formats)
-    if not args.no_plots:
-        result.plot(out)
+    out = Path(args.out) if args.out else default_folder(scenario.name)
+    with staged_folder(out, force=args.force) as partial:
+        result = simulate(scenario)
+        result.save(partial, formats)
+        if not args.no_plots:
+            result.plot(partial)
     print(result.line())
     print(f"wrote {out}/")
     return 0 if result.termination == "completed" else 1

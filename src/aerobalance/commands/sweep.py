@@ -26,9 +26,13 @@ def run(args) -> int:
     spec = load_spec(args.spec)
     if args.address and args.executor != "ray":
         raise field_error("--address", "used with --executor ray", args.address)
+    if args.workers is not None and args.workers > 256:
+        raise field_error("--workers", "<= 256 (processes)", args.workers)
     if args.chunk is not None and args.chunk < 1:
         raise field_error("--chunk", ">= 1", args.chunk)
-    out = Path(args.out or Path("out") / "sweeps" / spec.name)
+    from ..outputs import check_folder_target, default_folder
+    out = Path(args.out) if args.out else default_folder(spec.name, "sweeps")
+    check_folder_target(out)
     done = run_sweep(spec, out, executor=args.executor, workers=args.workers, address=args.address,
                      chunk_size=args.chunk, progress=not args.no_progress, plots=not args.no_plots)
     causes = Counter(done.table["termination"])

@@ -26,9 +26,15 @@ class ModelError(ValueError):
     """A model (or scenario) field is out of its allowed range; the message names the field."""
 
 
+SHOWN_CHARACTERS = 80  # a value longer than this is shown shortened (a 3 MB array is not a message)
+
+
 def field_error(field_path: str, allowed: str, value: object) -> ModelError:
-    """One-line error naming the field, the allowed range and the value given."""
-    return ModelError(f"{field_path}: must be {allowed}, got {value!r}")
+    """One-line error naming the field, the allowed range and the value given (shortened)."""
+    shown = repr(value)
+    if len(shown) > SHOWN_CHARACTERS:
+        shown = f"{shown[:SHOWN_CHARACTERS - 20]}… ({len(shown)} characters)"
+    return ModelError(f"{field_path}: must be {allowed}, got {shown}")
 
 
 def _finite(path: str, value: object) -> float:

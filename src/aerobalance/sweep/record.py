@@ -6,6 +6,8 @@ import json
 import os
 from pathlib import Path
 
+from ..outputs import strict_json
+
 RECORD = "runs.jsonl"
 
 
@@ -52,7 +54,7 @@ class Record:
             if torn:
                 fh.write("\n")
             for item in items:
-                fh.write(json.dumps(item) + "\n")
+                fh.write(strict_json(item) + "\n")
             fh.flush()
             os.fsync(fh.fileno())
 

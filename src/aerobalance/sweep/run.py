@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..model import field_error
+from ..outputs import FolderLock
 from .executors import Job, default_workers, local, ray_tasks
 from .outputs import results_table, write_table
 from .record import Record
@@ -49,7 +50,7 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise field_error("workers", ">= 1", workers)
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    lock = FolderLock(out)  # one writer per record; a second sweep is told which process holds it
     record = Record(out)
     runs = spec.runs()
     finished = record.finished(spec.metrics)
@@ -78,4 +79,5 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
         from ..plotting.sweep import sweep_figures
         files += sweep_figures(table, spec.paths, spec.metrics, out / "figures", title=spec.name)
     failed = sum(t == FAILED for t in table["termination"])
+    lock.release()
     return SweepOutcome(table, files, len(runs), computed, failed, invocation)

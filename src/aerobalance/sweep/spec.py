@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import schema
 from ..model import check_keys, field_error
 from .paths import applied, flatten, kind, parse_path, same_kind, walk
 
@@ -155,6 +156,8 @@ def _base_scenario(base, duration, root: Path):
     path = Path(base) if Path(base).is_absolute() else root / base
     if not path.exists():
         raise field_error("base", f"a preset ({', '.join(preset_names())}) or an existing scenario file", base)
+    if path.suffix != ".toml" or not path.is_file():
+        raise field_error("base", f"a preset ({', '.join(preset_names())}) or a scenario .toml file", base)
     scenario = load(path)
     return scenario.replace(duration=float(duration)) if duration else scenario
 
@@ -168,6 +171,7 @@ def summary_keys(scenario) -> list[str]:
 def spec_from_dict(d: dict, root: Path = Path("."), name: str = "sweep") -> SweepSpec:
     """Validate a sweep table; ``root`` is the folder a relative ``base`` path is read from."""
     check_keys("sweep", d, _SPEC_KEYS)
+    schema.check_sweep_dict(d)
     if "base" not in d:
         raise field_error("base", "a preset name or a scenario .toml path", None)
     base = _base_scenario(d["base"], d.get("duration"), Path(root))
@@ -191,6 +195,7 @@ def spec_from_dict(d: dict, root: Path = Path("."), name: str = "sweep") -> Swee
         if path in [p.path for p in params]:
             raise field_error(f"{field}.path", "a field not swept by another [[parameters]] table", path)
         params.append(Parameter(path, _expand(field, t, node[key])))
+    schema.check_run_count(mode, [len(p.values) for p in params])
     if mode == "zip" and len({len(p.values) for p in params}) > 1:
         raise field_error("mode", "'grid' or parameters of equal length for 'zip'",
                           {p.path: len(p.values) for p in params})
@@ -228,8 +233,4 @@ def load_spec(path) -> SweepSpec:
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"sweep file {path} does not exist (shipped specs: {', '.join(shipped_specs())})")
-    try:
-        d = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise field_error(str(path), "valid TOML", str(exc)) from None
-    return spec_from_dict(d, path.parent, path.stem)
+    return spec_from_dict(schema.read_toml(path, "sweep file"), path.parent, path.stem)

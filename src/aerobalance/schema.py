@@ -1,0 +1,544 @@
+"""Every input field in one place: its type, unit and allowed range, and the relations between fields.
+
+A scenario file is checked against :data:`SCENARIO` before anything is built from it
+(:func:`check_scenario_dict`), so a wrong type, a non-finite number, a value beyond its physical
+bound, an array of the wrong length or an oversized table ends in one line naming the field,
+what is allowed and the value given (``field: must be <allowed>, got <value>``). The relations
+that need the built scenario (the step budget, dt against the run length, the inputs that would
+make the compiled loop divide by zero) are :func:`check_relations`, called on construction.
+``docs/scenario.md`` is generated from this module (``python -m aerobalance.schema``).
+
+The model's own construction checks (``model.core``) and the plug-ins' ``validate`` keep the
+checks that need the model (a law's joint type, the body sets); this table adds the types and the
+upper bounds, and is the reference the documentation is written from.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .model.core import field_error
+
+LOG_BUDGET_BYTES = 2 * 1024**3  # the largest time-series log one run may allocate (float64 cells)
+MAX_FILE_BYTES = 1024**2        # a scenario or sweep file is a few kB; a larger one is not one
+MAX_NESTING = 32                # TOML tables and arrays nested deeper than this are not a scenario
+MAX_BODIES = 64                 # a planar aerial manipulator has a handful (model checks are O(n²))
+NAME = re.compile(r"[A-Za-z0-9_.+\-]{1,64}")
+
+
+@dataclass(frozen=True)
+class Field:
+    """One input field.
+
+    Parameters
+    ----------
+    kind : {'number', 'integer', 'bool', 'string', 'name', 'choice', 'pair', 'numbers', 'names',
+            'strings', 'name-numbers'}
+        ``pair``: exactly two numbers; ``numbers``/``names``/``strings``: an array of them; ``name-numbers``:
+        a table {name = number}.
+    unit : str
+        SI unit of the number(s), '' when dimensionless.
+    low, high : float, optional
+        Bounds of a number; ``open_low`` makes the lower one strict (> instead of >=).
+    choices : tuple
+        The allowed values of a ``choice``.
+    doc : str
+        What the field does (one sentence, for docs/scenario.md).
+    """
+
+    kind: str
+    unit: str = ""
+    low: float | None = None
+    high: float | None = None
+    open_low: bool = False
+    choices: tuple = ()
+    doc: str = ""
+    max_items: int = 64
+    max_length: int = 200
+
+    # --- the allowed range, in words ----------------------------------------------------------
+    def bounds(self) -> str:
+        if self.low is None and self.high is None:
+            return ""
+        unit = f" {self.unit}" if self.unit else ""
+        if self.low is None:
+            return f"<= {_num(self.high)}{unit}"
+        lo = "(" if self.open_low else "["
+        return f"in {lo}{_num(self.low)}, {_num(self.high)}]{unit}"
+
+    def allowed(self) -> str:
+        kind, b = self.kind, self.bounds()
+        if kind in ("number", "integer"):
+            return f"{'an integer' if kind == 'integer' else 'a number'}{' ' + b if b else ''}"
+        if kind == "bool":
+            return "true or false"
+        if kind == "string":
+            return f"a string of at most {self.max_length} characters"
+        if kind == "name":
+            return "a name of 1 to 64 letters, digits or _ . + -"
+        if kind == "choice":
+            return f"one of {', '.join(map(str, self.choices))}"
+        if kind == "pair":
+            return f"a pair [a, b] of numbers{' ' + b if b else ''}"
+        if kind == "numbers":
+            return f"an array of at most {self.max_items} numbers{' ' + b if b else ''}"
+        if kind in ("names", "strings"):
+            return f"an array of at most {self.max_items} {kind}"
+        if kind == "name-numbers":
+            return f"a table {{name = number}}{' ' + b if b else ''}"
+        raise AssertionError(kind)
+
+    # --- checking -----------------------------------------------------------------------------
+    def check(self, path: str, value) -> None:
+        """Raise a one-line :class:`ModelError` unless ``value`` is allowed."""
+        kind = self.kind
+        if kind in ("number", "integer"):
+            self._number(path, value)
+        elif kind == "bool":
+            if not isinstance(value, bool):
+                raise field_error(path, self.allowed(), value)
+        elif kind == "string":
+            if not isinstance(value, str) or len(value) > self.max_length:
+                raise field_error(path, self.allowed(), value)
+        elif kind == "name":
+            if not isinstance(value, str) or not NAME.fullmatch(value):
+                raise field_error(path, self.allowed(), value)
+        elif kind == "choice":
+            if isinstance(value, bool) or value not in self.choices:
+                raise field_error(path, self.allowed(), value)
+        elif kind in ("pair", "numbers", "names", "strings"):
+            size_ok = isinstance(value, list) and (len(value) == 2 if kind == "pair" else len(value) <= self.max_items)
+            if not size_ok:
+                raise field_error(path, self.allowed(), value)
+            item = {"names": Field("name"), "strings": Field("string")}.get(kind) or dataclasses.replace(self, kind="number")
+            for i, v in enumerate(value):
+                item.check(f"{path}[{i}]", v)
+        elif kind == "name-numbers":
+            if not isinstance(value, dict) or len(value) > self.max_items:
+                raise field_error(path, self.allowed(), value)
+            item = dataclasses.replace(self, kind="number")
+            for name, v in value.items():
+                Field("name").check(f"{path}.{name}", name)
+                item.check(f"{path}.{name}", v)
+        else:
+            raise AssertionError(kind)
+
+    def _number(self, path: str, value) -> None:
+        integer = self.kind == "integer"
+        if isinstance(value, bool) or not isinstance(value, int if integer else (int, float)):
+            raise field_error(path, "an integer" if integer else "a number", value)
+        if not math.isfinite(value):
+            raise field_error(path, "a finite number", value)
+        # the violated bound alone, in the style of the model's own checks ('>= 0', '> 0')
+        if self.low is not None and (value <= self.low if self.open_low else value < self.low):
+            raise field_error(path, f"{'>' if self.open_low else '>='} {_num(self.low)}"
+                              + (f" {self.unit}" if self.unit and self.low != 0 else ""), value)
+        if self.high is not None and value > self.high:
+            raise field_error(path, f"<= {_num(self.high)}{' ' + self.unit if self.unit else ''}", value)
+
+
+def _num(x) -> str:
+    return f"{x:g}" if isinstance(x, float) else str(x)
+
+
+@dataclass(frozen=True)
+class Each:
+    """A table of named sub-tables (``[model.bodies.<name>]``), each following ``fields``."""
+
+    fields: dict
+    max_items: int = MAX_BODIES
+    what: str = "name"
+
+
+@dataclass(frozen=True)
+class Plugins:
+    """A plug-in table (``[trajectory]``) or array of them (``[[laws]]``): ``type`` picks the entry."""
+
+    registry: str          # 'laws' or 'trajectory'
+    array: bool = False
+    max_items: int = 16
+
+
+def _nonneg(unit, high, doc):
+    return Field("number", unit, 0.0, high, doc=doc)
+
+
+def _pos(unit, high, doc):
+    return Field("number", unit, 0.0, high, open_low=True, doc=doc)
+
+
+LENGTH = 100.0     # m: no planar UAM part or offset is longer
+MASS = 1e7         # kg
+INERTIA = 1e7      # kg·m²
+GAIN = 1e6         # SI gains; a stiffer loop than this is not a controller of a UAV
+TIME = 1e5         # s: a day of flight
+ANGLE = 20.0       # rad: a constant joint rotation beyond ±2π·3 is a typo
+
+
+def _pid(loop: str, units: str) -> dict:
+    # sign free: a negative gain is a (destabilising) controller a sweep may explore; the run
+    # then ends with its cause (crash, non-finite)
+    kp, kd, ki = units.split(",")
+    return {name: Field("number", unit, -GAIN, GAIN, doc=f"{what} gain of the {loop} loop")
+            for name, unit, what in (("kp", kp, "proportional"), ("kd", kd, "derivative"), ("ki", ki, "integral"))}
+
+
+_JOINT = {
+    "type": Field("choice", choices=("revolute", "prismatic", "fixed"), doc="joint type (docs/conventions.md)"),
+    "origin": Field("pair", "m", -LENGTH, LENGTH, doc="joint position in the parent frame"),
+    "angle": Field("number", "rad", -ANGLE, ANGLE, doc="constant rotation of the child frame (the joint zero)"),
+    "name": Field("name", doc="name of the joint coordinate (required unless fixed)"),
+    "position_limits": Field("pair", "rad or m", -1e3, 1e3, doc="[low, high] allowed joint range, low < high"),
+    "velocity_limit": _pos("rad/s or m/s", 1e6, "allowed |joint speed|"),
+}
+
+SCENARIO: dict = {
+    "name": Field("string", max_length=100, doc="run name; the default output folder out/<name> (sanitised)"),
+    "description": Field("string", max_length=2000, doc="free text"),
+    "dt": Field("number", "s", 1e-6, 0.1, doc="time step of the explicit scheme"),
+    "duration": _pos("s", 1e6, "run length; absent: the trajectory's own duration"),
+    "scheme": Field("choice", choices=("euler", "symplectic"), doc="integration scheme (docs/equations.md)"),
+    "tracking_gain": _nonneg("1/s", GAIN, "end-effector position feedback gain (0: the study's open loop)"),
+    "ee_point": Field("name", doc="the model point that tracks the trajectory"),
+    "model": {
+        "name": Field("string", max_length=100, doc="model name"),
+        "gravity": _nonneg("m/s²", 100.0, "gravitational acceleration g"),
+        "base": {
+            "name": Field("name", doc="name of the UAV body"),
+            "mass": _pos("kg", MASS, "UAV mass"),
+            "inertia": _pos("kg·m²", INERTIA, "UAV inertia about its CoG"),
+        },
+        "bodies": Each({
+            "parent": Field("name", doc="parent body (the UAV's name for the base)"),
+            "mass": _nonneg("kg", MASS, "body mass"),
+            "inertia": _nonneg("kg·m²", INERTIA, "inertia about the body's CoG"),
+            "com": Field("pair", "m", -LENGTH, LENGTH, doc="CoG in the body frame"),
+            "joint": _JOINT,
+        }, what="body name"),
+        "points": Each({
+            "body": Field("name", doc="the body the point is fixed on"),
+            "position": Field("pair", "m", -LENGTH, LENGTH, doc="point in the body frame"),
+        }, what="point name"),
+    },
+    "laws": Plugins("laws", array=True),
+    "trajectory": Plugins("trajectory"),
+    "controller": {
+        "altitude": _pid("altitude", "N/m,N·s/m,N/(m·s)"),
+        "roll": _pid("roll", "N·m/rad,N·m·s/rad,N·m/(rad·s)"),
+        "feedforward": Field("bool", doc="add the hover thrust M g to U1"),
+    },
+    "solver": {
+        "method": Field("choice", choices=("exact", "weighted-min-norm", "damped-least-squares"),
+                        doc="how the task stack is solved"),
+        "damping": _nonneg("row units", GAIN, "λ of damped least squares"),
+        "weights": Field("numbers", "", 1e-6, 1e6, doc="diagonal of W, one per joint (empty: identity)"),
+        "nullspace_gain": _nonneg("1/s", GAIN, "k₀ of the CoG-offset secondary objective (0: off)"),
+    },
+    "start": {
+        "ee": Field("pair", "m", -LENGTH, LENGTH, doc="end-effector start point from the UAV CoG, world axes"),
+        "guess": Field("name-numbers", "rad or m", -1e3, 1e3, doc="{joint = value} seeds of the start solver"),
+        "fixed": Field("name-numbers", "rad or m", -1e3, 1e3, doc="{joint = value} pinned at the start"),
+    },
+    "stops": {
+        "crash_drop": _pos("m", 1e3, "altitude lost that counts as a crash"),
+        "condition_limit": Field("number", "", 1.0, 1e100, doc="condition number of the task matrix that stops the run (singular)"),
+        "joint_limits": Field("bool", doc="stop at the model's joint position limits"),
+        "velocity_limits": Field("bool", doc="stop at the model's joint velocity limits"),
+        "uav_translation": _pos("m", 1e3, "horizontal UAV travel that stops the run (absent: off)"),
+        "ee_error": _pos("m", 1e3, "end-effector tracking error that stops the run (absent: off)"),
+    },
+    "bodies": {
+        "cog": Field("names", doc="bodies whose CoG the static laws balance (default: the arm chain)"),
+        "torque": Field("names", doc="bodies whose reaction the dynamic laws cancel (default: cog)"),
+        "zrt": Field("names", doc="bodies of the zero-reaction-torque row (default: all not fixed to the UAV)"),
+    },
+    "payload": {
+        "mass": _pos("kg", 1e3, "payload mass"),
+        "stiffness": _pos("N/m", 1e9, "contact stiffness"),
+        "grasp_time": _nonneg("s", TIME, "time of the grasp"),
+        "point": Field("name", doc="the model point that grasps"),
+    },
+}
+
+# The plug-ins' parameters, by registry, type and field (tests/test_schema.py checks that every
+# dataclass field of every registered law and trajectory is here)
+PLUGINS: dict[str, dict[str, dict[str, Field]]] = {
+    "laws": {
+        "static-slider": {"joint": Field("name", doc="the slider's joint"),
+                          "payload": Field("bool", doc="also balance a held payload's vertical load")},
+        "static-pendulum": {"joint": Field("name", doc="the pendulum's joint")},
+        "counterweight-arm": {
+            "bodies": Field("names", max_items=8, doc="the counterweight bodies"),
+            "variant": Field("choice", choices=("x", "xy"), doc="which CoG components are balanced"),
+            "start_height": Field("number", "m", -LENGTH, LENGTH, doc="counterweight start height"),
+        },
+        "reaction-wheel": {
+            "joint": Field("name", doc="the wheel's joint"),
+            "speed_limit": _pos("rad/s", 1e6, "wheel speed reported as excess above this"),
+        },
+        "dynamic-slider": {
+            "joint": Field("name", doc="the slider's joint"),
+            "sign": Field("choice", choices=(1.0, -1.0), doc="direction of the inertial-force term"),
+        },
+        "zero-reaction-torque": {"gravity": Field("bool", doc="include the gravity term of the arm's torque")},
+    },
+    "trajectory": {
+        "figure-eight": {
+            "period": _pos("s", TIME, "period T of the lemniscate"),
+            "ax": _nonneg("m", LENGTH, "half-width"),
+            "ay": _nonneg("m", LENGTH, "half-height"),
+        },
+        "hold": {"time": _pos("s", TIME, "how long the end-effector is held still")},
+        "line": {
+            "direction_deg": Field("number", "deg", -360.0, 360.0, doc="direction from the world +x axis"),
+            "speed": _pos("m/s", 100.0, "cruise speed"),
+            "accel_time": _pos("s", TIME, "length of the acceleration pulse"),
+            "time": _pos("s", TIME, "longest run"),
+        },
+        "picking": {
+            "approach": Field("pair", "m", -LENGTH, LENGTH, doc="approach displacement, second component < 0"),
+            "grasp_time": _pos("s", TIME, "end of the approach"),
+            "lift_time": _pos("s", TIME, "end of the slow retreat"),
+            "total_time": _pos("s", TIME, "end of the path; the run's duration"),
+            "lift_rise": _pos("m", LENGTH, "rise during the slow retreat"),
+            "retreat": _pos("", 1e3, "distance travelled back, as a fraction of |approach|"),
+        },
+    },
+}
+
+
+# --- checking a scenario table ---------------------------------------------------------------------
+def check_scenario_dict(d) -> None:
+    """Check every known field of a scenario's TOML table against :data:`SCENARIO`.
+
+    Unknown keys and missing tables are left to the builders (``check_keys``), which name them.
+    """
+    if isinstance(d, dict):
+        _check_table("", d, SCENARIO)
+
+
+def _check_table(prefix: str, table, spec: dict) -> None:
+    if not isinstance(table, dict):
+        raise field_error(prefix.rstrip("."), "a table", table)
+    for key, value in table.items():
+        if key not in spec:
+            continue
+        _check(f"{prefix}{key}", value, spec[key])
+
+
+def _check(path: str, value, spec) -> None:
+    if isinstance(spec, Field):
+        spec.check(path, value)
+    elif isinstance(spec, dict):
+        _check_table(f"{path}.", value, spec)
+    elif isinstance(spec, Each):
+        if not isinstance(value, dict):
+            raise field_error(path, "a table", value)
+        if len(value) > spec.max_items:
+            raise field_error(path, f"at most {spec.max_items} entries", f"{len(value)} entries")
+        for name, sub in value.items():
+            Field("name").check(f"{path}.{name}", name)
+            _check_table(f"{path}.{name}.", sub, spec.fields)
+    elif isinstance(spec, Plugins):
+        items = value if spec.array else [value]
+        if spec.array and (not isinstance(value, list) or len(value) > spec.max_items):
+            raise field_error(path, f"an array of at most {spec.max_items} tables [[{path}]]", value)
+        for i, item in enumerate(items):
+            where = f"{path}[{i}]" if spec.array else path
+            if not isinstance(item, dict):
+                raise field_error(where, "a table", item)
+            fields = PLUGINS[spec.registry].get(item.get("type")) if isinstance(item.get("type"), str) else None
+            if fields is not None:
+                _check_table(f"{where}.", item, fields)
+    else:
+        raise AssertionError(spec)
+
+
+# --- sweep specification files -----------------------------------------------------------------------
+MAX_RUNS = 1_000_000  # runs of one sweep (each is one record line, ~300 bytes)
+
+SWEEP: dict = {
+    "name": Field("string", max_length=100, doc="sweep name; the default output folder out/sweeps/<name> (sanitised)"),
+    "description": Field("string", max_length=2000, doc="free text"),
+    "base": Field("string", max_length=1000, doc="a preset name, or a scenario .toml file relative to the spec"),
+    "duration": _pos("s", 1e6, "the base's run length (a preset's figure-eight period)"),
+    "mode": Field("choice", choices=("grid", "zip"), doc="grid: every combination; zip: the i-th values together"),
+    "metrics": Field("strings", max_items=200, doc="summary keys recorded per run (default: roll, dx, dy, ee error)"),
+}
+SWEEP_PARAMETER: dict = {
+    "path": Field("string", max_length=200, doc="dotted path of a base scenario field, e.g. controller.roll.kp"),
+    # the lower bound (>= 1) is the sweep's own check, which says why (the range is empty)
+    "range": {"num": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of evenly spaced values from start to stop")},
+    "random": {"n": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of uniform samples in [low, high)"),
+               "seed": Field("integer", "", 0, 2**63 - 1, doc="random seed (default 0)")},
+}
+
+
+def check_sweep_dict(d) -> None:
+    """Check the known fields of a sweep specification (the values the sweep expands are checked
+    against the scenario schema when each run is built)."""
+    if not isinstance(d, dict):
+        return
+    _check_table("", d, SWEEP)
+    tables = d.get("parameters")
+    if isinstance(tables, list):
+        if len(tables) > 32:
+            raise field_error("parameters", "at most 32 [[parameters]] tables", f"{len(tables)} tables")
+        for i, t in enumerate(tables):
+            _check_table(f"parameters[{i}].", t, SWEEP_PARAMETER)
+            values = t.get("values")
+            if isinstance(values, list) and len(values) > MAX_RUNS:
+                raise field_error(f"parameters[{i}].values", f"at most {MAX_RUNS} values", f"{len(values)} values")
+
+
+def check_run_count(mode: str, counts: list[int]) -> None:
+    """A sweep of at most :data:`MAX_RUNS` runs."""
+    total = math.prod(counts) if mode == "grid" else max(counts, default=0)
+    if total > MAX_RUNS:
+        raise field_error("parameters", f"at most {MAX_RUNS} runs in all ({mode} of {counts} values)", total)
+
+
+# --- relations that need the built scenario ----------------------------------------------------------
+def check_relations(scenario) -> None:
+    """The cross-field rules of a built scenario (called by ``Scenario.__post_init__``)."""
+    dt, duration = scenario.dt, scenario.run_duration
+    if not duration >= dt:
+        raise field_error("duration", f">= dt = {dt:g} s (at least one step)", duration)
+    from .kernel import NCOL  # the log's fixed columns; 4 more per joint
+    row_bytes = 8 * (NCOL + 4 * scenario.model.n_joints)
+    max_steps = LOG_BUDGET_BYTES // row_bytes - 1
+    if duration / dt > max_steps:
+        raise field_error("duration", f"<= {max_steps * dt:.6g} s at dt = {dt:g} s (a run's log is capped at "
+                          f"{LOG_BUDGET_BYTES / 1024**3:g} GiB, {max_steps} steps of this model)", duration)
+    model = scenario.model
+    weighs_payload = any(getattr(law, "payload", False) for law in scenario.laws)
+    if (scenario.payload is not None or weighs_payload) and not model.gravity > 0:
+        raise field_error("model.gravity", "> 0 with a payload (its load and free height divide by g)", model.gravity)
+    if scenario.payload is not None:
+        model.point(scenario.payload.point)  # names the field if missing
+    joints = [law.joint for law in scenario.laws if hasattr(law, "joint")]
+    for i, joint in enumerate(joints):
+        if joint in joints[:i]:
+            # two rows on one joint make the task stack exactly singular
+            raise field_error("laws", "laws on distinct joints", f"two on {joint}")
+    for law in scenario.laws:
+        if law.kind == "dynamic-slider" and not model.joint_body(law.joint).mass > 0:
+            body = model.joint_body(law.joint)
+            raise field_error(f"model.bodies.{body.name}.mass", "> 0 for a dynamic slider (q̈ divides by it)",
+                              body.mass)
+    if scenario.solver.nullspace_gain != 0:
+        mass = sum(model.body(b).mass for b in scenario.bodies.cog if b != model.base.name)
+        if not mass > 0:
+            raise field_error("solver.nullspace_gain", "0 when the bodies.cog set has no mass (its CoG is "
+                              "undefined)", scenario.solver.nullspace_gain)
+    for name, value in scenario.start.fixed:
+        limits = model.joint_body(name).joint.position_limits
+        if limits and not limits[0] <= value <= limits[1]:
+            raise field_error(f"start.fixed.{name}", f"within the joint's position_limits {list(limits)}", value)
+
+
+# --- reading TOML files -------------------------------------------------------------------------------
+def read_toml(path, what: str = "scenario file") -> dict:
+    """A TOML file as a dict, with one-line errors for a missing, unreadable, oversized,
+    undecodable, invalid or too deeply nested file (each names the file)."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{what} {path} does not exist")
+    if not path.is_file():
+        raise field_error(str(path), f"a {what} (.toml), not a folder or device", str(path))
+    size = path.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise field_error(str(path), f"a {what} of at most {MAX_FILE_BYTES // 1024} kB", f"{size} bytes")
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise field_error(str(path), "UTF-8 text", f"byte 0x{raw[exc.start]:02x} at offset {exc.start}") from None
+    if _nesting(text) > MAX_NESTING:
+        raise field_error(str(path), f"TOML nested at most {MAX_NESTING} levels deep", f"{_nesting(text)} levels")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise field_error(str(path), "valid TOML", str(exc)) from None
+
+
+def _nesting(text: str) -> int:
+    """An upper bound of the bracket nesting of a TOML text (strings included: it only over-counts)."""
+    depth = deepest = 0
+    for ch in text:
+        if ch in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in "]}":
+            depth -= 1
+    return deepest
+
+
+# --- the documentation ---------------------------------------------------------------------------------
+def fields(spec=SCENARIO, prefix: str = ""):
+    """(path, Field) of every field, in table order; ``<name>`` stands for a table's own keys."""
+    for key, sub in spec.items():
+        path = f"{prefix}{key}"
+        if isinstance(sub, Field):
+            yield path, sub
+        elif isinstance(sub, dict):
+            yield from fields(sub, f"{path}.")
+        elif isinstance(sub, Each):
+            yield from fields(sub.fields, f"{path}.<{sub.what.replace(' ', '-')}>.")
+        elif isinstance(sub, Plugins):
+            for kind, params in PLUGINS[sub.registry].items():
+                yield from fields(params, f"{path}{'[]' if sub.array else ''}.<{kind}>.")
+
+
+def markdown() -> str:
+    """docs/scenario.md: every field of a scenario file with its type, unit and allowed values."""
+    from .kernel import NCOL
+    lines = [
+        "# Scenario files: every field",
+        "",
+        "<!-- generated by `python -m aerobalance.schema > docs/scenario.md`; do not edit -->",
+        "",
+        "A scenario file is TOML. Every field is optional but `[model]`; a field left out takes the",
+        "preset default. A value outside its range ends the command with one line",
+        "`field: must be <allowed>, got <value>` (exit 2) before anything runs.",
+        "",
+        f"Relations checked once the scenario is built: `duration >= dt` (at least one step); the",
+        f"run's log (8 bytes × (steps + 1) × ({NCOL} + 4 × joints)) at most {LOG_BUDGET_BYTES / 1024**3:g} GiB;",
+        "`model.gravity > 0` with a `[payload]`; `solver.nullspace_gain = 0` unless the `bodies.cog`",
+        "set has mass; `start.fixed` values within their joint's `position_limits`; the body-set",
+        "and law checks of docs/extending.md. A file is at most "
+        f"{MAX_FILE_BYTES // 1024} kB, UTF-8, nested at most {MAX_NESTING} levels;",
+        f"a model has at most {MAX_BODIES} bodies and points.",
+        "",
+        "`<kind>` rows apply to a `[[laws]]` or `[trajectory]` table whose `type` is that kind.",
+        "",
+        "| field | allowed | unit | meaning |",
+        "|---|---|---|---|",
+    ]
+    for path, f in fields():
+        allowed = f.allowed().replace("|", "\\|")
+        lines.append(f"| `{path}` | {allowed} | {f.unit or '–'} | {f.doc} |")
+    return "\n".join(lines) + "\n"
+
+
+def plugin_fields_missing() -> list[str]:
+    """Registered plug-in parameters without a :data:`PLUGINS` entry (should be none)."""
+    from .balancing import REGISTRY
+    from .trajectories import TRAJECTORIES
+    missing = []
+    for registry, classes in (("laws", REGISTRY), ("trajectory", TRAJECTORIES)):
+        for kind, cls in classes.items():
+            for f in dataclasses.fields(cls):
+                if f.name not in PLUGINS[registry].get(kind, {}):
+                    missing.append(f"{registry}.{kind}.{f.name}")
+    return missing
+
+
+if __name__ == "__main__":
+    print(markdown(), end="")
+

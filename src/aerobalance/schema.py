@@ -6,7 +6,7 @@ bound, an array of the wrong length or an oversized table ends in one line namin
 what is allowed and the value given (``field: must be <allowed>, got <value>``). The relations
 that need the built scenario (the step budget, dt against the run length, the inputs that would
 make the compiled loop divide by zero) are :func:`check_relations`, called on construction.
-``docs/scenario.md`` is generated from this module (``python -m aerobalance.schema``).
+``docs/scenario.md`` is generated from this module (``aerobalance schema --out docs/scenario.md``).
 
 The model's own construction checks (``model.core``) and the plug-ins' ``validate`` keep the
 checks that need the model (a law's joint type, the body sets); this table adds the types and the
@@ -404,42 +404,77 @@ def check_run_count(mode: str, counts: list[int]) -> None:
 
 
 # --- relations that need the built scenario ----------------------------------------------------------
-def check_relations(scenario) -> None:
-    """The cross-field rules of a built scenario (called by ``Scenario.__post_init__``)."""
+def _at_least_one_step(scenario) -> None:
+    """`duration >= dt`: a run has at least one step."""
+    if not scenario.run_duration >= scenario.dt:
+        raise field_error("duration", f">= dt = {scenario.dt:g} s (at least one step)", scenario.run_duration)
+
+
+def _step_budget(scenario) -> None:
+    from .kernel import NCOL
     dt, duration = scenario.dt, scenario.run_duration
-    if not duration >= dt:
-        raise field_error("duration", f">= dt = {dt:g} s (at least one step)", duration)
-    from .kernel import NCOL  # the log's fixed columns; 4 more per joint
-    row_bytes = 8 * (NCOL + 4 * scenario.model.n_joints)
-    max_steps = LOG_BUDGET_BYTES // row_bytes - 1
+    max_steps = LOG_BUDGET_BYTES // (8 * (NCOL + 4 * scenario.model.n_joints)) - 1
     if duration / dt > max_steps:
         raise field_error("duration", f"<= {max_steps * dt:.6g} s at dt = {dt:g} s (a run's log is capped at "
                           f"{LOG_BUDGET_BYTES / 1024**3:g} GiB, {max_steps} steps of this model)", duration)
-    model = scenario.model
-    weighs_payload = any(getattr(law, "payload", False) for law in scenario.laws)
-    if (scenario.payload is not None or weighs_payload) and not model.gravity > 0:
-        raise field_error("model.gravity", "> 0 with a payload (its load and free height divide by g)", model.gravity)
-    if scenario.payload is not None:
-        model.point(scenario.payload.point)  # names the field if missing
+
+
+_step_budget.__doc__ = (f"The run's log, 8 bytes × (steps + 1) × (the kernel's columns + 4 per joint), is at most "
+                        f"{LOG_BUDGET_BYTES / 1024**3:g} GiB (a longer run or a smaller `dt` is refused before it starts).")
+
+
+def _weight_with_payload(scenario) -> None:
+    """`model.gravity > 0` with a `[payload]` or a law that balances one (they divide by g)."""
+    if scenario.payload is not None or any(getattr(law, "payload", False) for law in scenario.laws):
+        if not scenario.model.gravity > 0:
+            raise field_error("model.gravity", "> 0 with a payload (its load and free height divide by g)",
+                              scenario.model.gravity)
+        if scenario.payload is not None:
+            scenario.model.point(scenario.payload.point)  # names the field if missing
+
+
+def _one_law_per_joint(scenario) -> None:
+    """Laws act on distinct joints (two rows on one joint make the task stack exactly singular)."""
     joints = [law.joint for law in scenario.laws if hasattr(law, "joint")]
     for i, joint in enumerate(joints):
         if joint in joints[:i]:
-            # two rows on one joint make the task stack exactly singular
             raise field_error("laws", "laws on distinct joints", f"two on {joint}")
+
+
+def _dynamic_slider_mass(scenario) -> None:
+    """A dynamic slider's body has mass > 0 (its acceleration divides by it)."""
     for law in scenario.laws:
-        if law.kind == "dynamic-slider" and not model.joint_body(law.joint).mass > 0:
-            body = model.joint_body(law.joint)
-            raise field_error(f"model.bodies.{body.name}.mass", "> 0 for a dynamic slider (q̈ divides by it)",
-                              body.mass)
+        if law.kind == "dynamic-slider":
+            body = scenario.model.joint_body(law.joint)
+            if not body.mass > 0:
+                raise field_error(f"model.bodies.{body.name}.mass", "> 0 for a dynamic slider", body.mass)
+
+
+def _nullspace_set_mass(scenario) -> None:
+    """`solver.nullspace_gain = 0` unless the `bodies.cog` set has mass (its CoG is undefined)."""
+    model = scenario.model
     if scenario.solver.nullspace_gain != 0:
-        mass = sum(model.body(b).mass for b in scenario.bodies.cog if b != model.base.name)
-        if not mass > 0:
-            raise field_error("solver.nullspace_gain", "0 when the bodies.cog set has no mass (its CoG is "
-                              "undefined)", scenario.solver.nullspace_gain)
+        if not sum(model.body(b).mass for b in scenario.bodies.cog if b != model.base.name) > 0:
+            raise field_error("solver.nullspace_gain", "0 when the bodies.cog set has no mass",
+                              scenario.solver.nullspace_gain)
+
+
+def _fixed_start_within_limits(scenario) -> None:
+    """`start.fixed` values lie within their joint's `position_limits`."""
     for name, value in scenario.start.fixed:
-        limits = model.joint_body(name).joint.position_limits
+        limits = scenario.model.joint_body(name).joint.position_limits
         if limits and not limits[0] <= value <= limits[1]:
             raise field_error(f"start.fixed.{name}", f"within the joint's position_limits {list(limits)}", value)
+
+
+RELATIONS = (_at_least_one_step, _step_budget, _weight_with_payload, _one_law_per_joint, _dynamic_slider_mass,
+             _nullspace_set_mass, _fixed_start_within_limits)
+
+
+def check_relations(scenario) -> None:
+    """The cross-field rules of a built scenario (:data:`RELATIONS`, called by ``Scenario.__post_init__``)."""
+    for relation in RELATIONS:
+        relation(scenario)
 
 
 # --- reading TOML files -------------------------------------------------------------------------------
@@ -497,33 +532,48 @@ def fields(spec=SCENARIO, prefix: str = ""):
 
 def markdown() -> str:
     """docs/scenario.md: every field of a scenario file with its type, unit and allowed values."""
-    from .kernel import NCOL
     lines = [
         "# Scenario files: every field",
         "",
-        "<!-- generated by `python -m aerobalance.schema > docs/scenario.md`; do not edit -->",
+        "<!-- generated by `aerobalance schema --out docs/scenario.md`; do not edit -->",
         "",
         "A scenario file is TOML. Every field is optional but `[model]`; a field left out takes the",
         "preset default. A value outside its range ends the command with one line",
         "`field: must be <allowed>, got <value>` (exit 2) before anything runs.",
         "",
-        f"Relations checked once the scenario is built: `duration >= dt` (at least one step); the",
-        f"run's log (8 bytes × (steps + 1) × ({NCOL} + 4 × joints)) at most {LOG_BUDGET_BYTES / 1024**3:g} GiB;",
-        "`model.gravity > 0` with a `[payload]`; `solver.nullspace_gain = 0` unless the `bodies.cog`",
-        "set has mass; `start.fixed` values within their joint's `position_limits`; the body-set",
-        "and law checks of docs/extending.md. A file is at most "
-        f"{MAX_FILE_BYTES // 1024} kB, UTF-8, nested at most {MAX_NESTING} levels;",
-        f"a model has at most {MAX_BODIES} bodies and points.",
+        "Relations checked once the scenario is built (besides the model's own: known parents, unique",
+        "names; and each law's, docs/extending.md):",
+        "",
+        *(f"- {relation.__doc__}" for relation in RELATIONS),
+        "",
+        f"A file is at most {MAX_FILE_BYTES // 1024} kB of UTF-8 TOML nested at most {MAX_NESTING} levels; "
+        f"a model has at most {MAX_BODIES} bodies and {MAX_BODIES} points.",
         "",
         "`<kind>` rows apply to a `[[laws]]` or `[trajectory]` table whose `type` is that kind.",
         "",
         "| field | allowed | unit | meaning |",
         "|---|---|---|---|",
     ]
-    for path, f in fields():
-        allowed = f.allowed().replace("|", "\\|")
-        lines.append(f"| `{path}` | {allowed} | {f.unit or '–'} | {f.doc} |")
+    lines += _rows(fields())
+    lines += [
+        "",
+        "## Sweep specification files",
+        "",
+        "The fields of a sweep file (docs/sweeps.md) besides the `[[parameters]]` sources it expands; each",
+        "swept value is checked against the table above when its run is built. A relative `base` is",
+        "read from the spec's folder and must be a preset or a scenario `.toml` file. "
+        f"A sweep has at most {MAX_RUNS} runs.",
+        "",
+        "| field | allowed | unit | meaning |",
+        "|---|---|---|---|",
+    ]
+    lines += _rows(fields(SWEEP))
+    lines += _rows(fields(SWEEP_PARAMETER, "parameters[]."))
     return "\n".join(lines) + "\n"
+
+
+def _rows(items) -> list[str]:
+    return [f"| `{path}` | {f.allowed().replace('|', chr(92) + '|')} | {f.unit or '–'} | {f.doc} |" for path, f in items]
 
 
 def plugin_fields_missing() -> list[str]:
@@ -539,6 +589,4 @@ def plugin_fields_missing() -> list[str]:
     return missing
 
 
-if __name__ == "__main__":
-    print(markdown(), end="")
 

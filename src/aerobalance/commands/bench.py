@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from . import seconds
+
 MUJOCO_STEPS = 1000
 # (key, header, format) of a row of the per-preset table (aerobalance.tables)
 COLUMNS = (("preset", "preset", None), ("steps", "steps", None), ("first_call_s", "first s", "{:.3f}"),
@@ -13,7 +15,7 @@ MUJOCO_COLUMNS = (("mj_euler", "MJ Euler", "{:.3f}"), ("mj_rk4", "MJ RK4", "{:.3
 def add(sub):
     p = sub.add_parser("bench", help="µs per simulated step, ours and MuJoCo's (Euler, RK4), as ratios")
     p.add_argument("presets", nargs="*", help="presets (default: all)")
-    p.add_argument("--duration", type=float, default=19.0, help="figure-eight period, s")
+    p.add_argument("--duration", type=seconds(), default=19.0, help="figure-eight period, s")
     p.add_argument("--repeat", type=int, default=5,
                    help="timed repetitions (the best counts; with --process the median)")
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rollouts")

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import scenario_arg
+from . import scenario_arg, seconds
 
 
 def add(sub):
     p = sub.add_parser("compare", help="run several presets and tabulate their metrics against a baseline")
     p.add_argument("scenarios", nargs="+", metavar="PRESET", help="preset names or scenario .toml files")
-    p.add_argument("--duration", type=float, default=19.0, help="figure-eight period / run length, s (default 19)")
+    p.add_argument("--duration", type=seconds(), default=19.0, help="figure-eight period / run length, s (default 19)")
     p.add_argument("--baseline", default="initial-2r", help="preset or .toml the ratios refer to (default initial-2r)")
     p.add_argument("--out", default="out/compare", help="folder for compare.csv, compare.md, roll_overlay.png")
     p.add_argument("--no-plots", action="store_true", help="skip roll_overlay.png")

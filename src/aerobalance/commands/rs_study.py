@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from . import seconds
+
 
 def add(sub):
     p = sub.add_parser("rs-study", help="static sliding battery: max roll and drift against the rail height r_s")
-    p.add_argument("--duration", type=float, default=19.0, help="figure-eight period / run length, s (default 19)")
+    p.add_argument("--duration", type=seconds(), default=19.0, help="figure-eight period / run length, s (default 19)")
     p.add_argument("--out", default="out/rs-study", help="folder for rs_study.csv, rs_study.md, rs_study.png")
     p.add_argument("--no-plots", action="store_true", help="skip rs_study.png")
     p.set_defaults(func=run)

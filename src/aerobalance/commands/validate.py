@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from . import scenario_arg
+from . import scenario_arg, seconds
 
 DURATION = 10.0                   # s: the figure-eight of presets validated by default (issue 8)
 
@@ -36,7 +36,7 @@ def add(sub):
     p = sub.add_parser("validate", help="replay a run in MuJoCo and compare UAV x, y and roll")
     p.add_argument("scenario", nargs="?", help="preset name or scenario .toml (not with --all)")
     p.add_argument("--all", action="store_true", help="every registered preset, as a table")
-    p.add_argument("--duration", type=float, default=None,
+    p.add_argument("--duration", type=seconds(), default=None,
                    help="figure-eight period / run length, s (default: 10 for presets, the file's own)")
     p.add_argument("--out", default=None, help="output folder (default out/validate[/<name>])")
     p.add_argument("--dt-study", action="store_true", help="repeat at our Δt = 1, 0.5, 0.25 ms")

@@ -57,7 +57,10 @@ def write_traceback(command: str) -> Path:
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # --help, --version, or a bad flag (one line printed): its exit code
+        return int(exc.code or 0)
     try:
         return int(args.func(args) or 0)
     except EXPECTED as exc:

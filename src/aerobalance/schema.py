@@ -132,7 +132,7 @@ class Field:
         integer = self.kind == "integer"
         if isinstance(value, bool) or not isinstance(value, int if integer else (int, float)):
             raise field_error(path, "an integer" if integer else "a number", value)
-        if not math.isfinite(value):
+        if isinstance(value, float) and not math.isfinite(value):  # (an int is finite, if huge)
             raise field_error(path, "a finite number", value)
         # the violated bound alone, in the style of the model's own checks ('>= 0', '> 0')
         if self.low is not None and (value <= self.low if self.open_low else value < self.low):

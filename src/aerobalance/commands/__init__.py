@@ -42,10 +42,15 @@ def checked(spec, convert=float):
     return parse
 
 
+def number(unit: str, low: float, high: float, open_low: bool = False):
+    """The type of a numeric flag: a finite number in [low, high] (``open_low``: (low, high]) of ``unit``."""
+    from ..schema import Field
+    return checked(Field("number", unit, low, high, open_low=open_low))
+
+
 def seconds(high: float = 1e6):
     """The type of a ``--duration``-like flag: a finite number of seconds in (0, high]."""
-    from ..schema import Field
-    return checked(Field("number", "s", 0.0, high, open_low=True))
+    return number("s", 0.0, high, open_low=True)
 
 
 def add_force(p) -> None:

@@ -40,7 +40,7 @@ def add(sub):
                    help="figure-eight period / run length, s (default: 10 for presets, the file's own)")
     p.add_argument("--out", default=None, help="output folder (default out/validate[/<name>])")
     p.add_argument("--dt-study", action="store_true", help="repeat at our Δt = 1, 0.5, 0.25 ms")
-    p.add_argument("--timestep", type=float, default=2.5e-4, help="largest MuJoCo RK4 step, s (default 2.5e-4)")
+    p.add_argument("--timestep", type=seconds(0.1), default=2.5e-4, help="largest MuJoCo RK4 step, s (default 2.5e-4)")
     p.add_argument("--full", action="store_true",
                    help="compare all that ran, also past a condition of 1e4 or a joint acceleration of 1e3")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")

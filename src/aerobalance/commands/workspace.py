@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from . import scenario_arg
+from . import number, scenario_arg, seconds
 
 STUDY_PAIR = ("arm-on-slider", "dynamic-sliding-battery")
 SPEEDS = {"slow": ("slow",), "fast": ("fast",), "both": ("slow", "fast")}
@@ -17,9 +17,9 @@ def add(sub):
                    help=f"presets or scenario .toml files (default: {' '.join(STUDY_PAIR)})")
     p.add_argument("--directions", type=int, default=60, help="number of directions (default 60)")
     p.add_argument("--speed", default="both", help="slow, fast or both (default both)")
-    p.add_argument("--ee-error", type=float, default=None,
+    p.add_argument("--ee-error", type=number("m", 0.0, 1e3), default=None,
                    help="end-effector tracking error that stops a line, m (default 0.01; 0 = off)")
-    p.add_argument("--max-time", type=float, default=None, help="longest line, s (default 30)")
+    p.add_argument("--max-time", type=seconds(), default=None, help="longest line, s (default 30)")
     p.add_argument("--serial", action="store_true", help="run the lines one after the other")
     p.add_argument("--timing", action="store_true",
                    help="warm the compiled code first, so the printed scan time is the warm wall time")

@@ -65,7 +65,8 @@ def _scenarios(args):
 
 
 def _file_name(name: str) -> str:
-    return name.replace("/", "_")
+    from ..outputs import safe_name
+    return safe_name(name).replace("/", "_")  # '..' or an absolute name stays under out/validate
 
 
 def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None:

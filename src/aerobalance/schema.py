@@ -450,6 +450,19 @@ def _dynamic_slider_mass(scenario) -> None:
                 raise field_error(f"model.bodies.{body.name}.mass", "> 0 for a dynamic slider", body.mass)
 
 
+def _law_sets_have_mass(scenario) -> None:
+    """The body sets the laws act on have mass > 0: `bodies.cog` with a balancing law, `bodies.torque`
+    with a dynamic one, `bodies.zrt` with zero-reaction-torque (a massless set has no CoG, and its
+    rows are zero: the start has no solution and the task stack is exactly singular)."""
+    model, sets = scenario.model, scenario.bodies
+    kinds = {law.kind for law in scenario.laws}
+    for key, needs in (("cog", kinds - {"zero-reaction-torque"}), ("torque", kinds & {"dynamic-slider", "reaction-wheel"}),
+                       ("zrt", kinds & {"zero-reaction-torque"})):
+        names = getattr(sets, key)
+        if needs and not sum(model.body(b).mass for b in names if b != model.base.name) > 0:
+            raise field_error(f"bodies.{key}", f"bodies of total mass > 0 for {', '.join(sorted(needs))}", list(names))
+
+
 def _nullspace_set_mass(scenario) -> None:
     """`solver.nullspace_gain = 0` unless the `bodies.cog` set has mass (its CoG is undefined)."""
     model = scenario.model
@@ -468,7 +481,7 @@ def _fixed_start_within_limits(scenario) -> None:
 
 
 RELATIONS = (_at_least_one_step, _step_budget, _weight_with_payload, _one_law_per_joint, _dynamic_slider_mass,
-             _nullspace_set_mass, _fixed_start_within_limits)
+             _law_sets_have_mass, _nullspace_set_mass, _fixed_start_within_limits)
 
 
 def check_relations(scenario) -> None:

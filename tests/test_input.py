@@ -117,6 +117,19 @@ def test_relations_that_would_divide_by_zero_in_the_loop_are_refused():
         n.replace(model=massless, bodies=n.bodies)
 
 
+def test_a_law_on_a_massless_body_set_is_refused():
+    """initial-3r with a massless, inertia-free arm: the zero-torque row is zero, the 3 × 3 stack
+    exactly singular, and the compiled loop raised ZeroDivisionError; a massless arm under a
+    static law made the start residuals NaN (a scipy ValueError)."""
+    for preset, law in (("initial-3r", "zero-reaction-torque"), ("sliding-battery", "static-slider")):
+        s = ab.preset(preset)
+        model = s.model
+        for b in ("link1", "link2", "link3")[:s.model.n_joints - (preset == "sliding-battery")]:
+            model = model.with_body(b, mass=0.0, inertia=0.0)
+        with pytest.raises(ModelError, match=f"^bodies\\.(zrt|cog): must be bodies of total mass > 0 for {law}"):
+            s.replace(model=model, bodies=s.bodies)
+
+
 def test_every_plugin_parameter_is_in_the_schema():
     assert schema.plugin_fields_missing() == []
 

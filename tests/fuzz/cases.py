@@ -221,6 +221,49 @@ def cli_cases(draw) -> Case:
     return Case(case.preset, case.text, argv, out_kind, invalid, "; ".join([case.what] + bad))
 
 
+def _field_at(path, d):
+    """The schema Field of a concrete path of scenario dict d (None if it has none)."""
+    from aerobalance import schema
+    node, keys, i = schema.SCENARIO, list(path), 0
+    while i < len(keys) and not isinstance(node, schema.Field):
+        if isinstance(node, dict):
+            node = node.get(keys[i])
+            i += 1
+        elif isinstance(node, schema.Each):
+            node, i = node.fields, i + 1
+        elif isinstance(node, schema.Plugins):
+            item = d[keys[0]][keys[1]] if node.array else d[keys[0]]
+            i += 1 if node.array else 0
+            node = schema.PLUGINS[node.registry].get(item.get("type"), {})
+        else:
+            return None
+        if node is None:
+            return None
+    return node if isinstance(node, schema.Field) else None
+
+
+def boundary_cases(duration: float = 0.5):
+    """Every numeric field of every preset of :data:`PRESETS` at each bound the schema accepts
+    (low, high, −high, just above low): accepted values the compiled loop must survive, run for
+    ``duration`` s. The schema defines the cases here; what is checked is that each one ends
+    cleanly (a named cause or a clear error), never a crash in the loop."""
+    for preset in PRESETS:
+        base = base_dict(preset)
+        base["duration"] = duration
+        for path, value in list(leaves(base)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                continue
+            spec = _field_at(path[:-1] if isinstance(path[-1], int) else path, base)
+            if spec is None or spec.kind not in ("number", "pair", "numbers", "name-numbers"):
+                continue
+            for bound in sorted({spec.low, spec.high, -spec.high if spec.high else None,
+                                 (spec.low or 0.0) + 1e-9} - {None}):
+                d = copy.deepcopy(base)
+                _set(d, path, bound)
+                yield Case(preset, tomli_w.dumps(d).encode(), invalid=None,
+                           what=f"{preset}: {'.'.join(map(str, path))} = {bound:g}")
+
+
 # --- running and classifying a case -----------------------------------------------------------------
 def _prepare_out(root: Path, kind: str) -> Path | None:
     out = root / "out" / "run"

@@ -119,9 +119,14 @@ def _number_swaps(value):
     )
 
 
-def _mutation(d):
-    """A strategy of (path, new value or _DELETE, invalid: True/False/None, what) for dict d."""
-    items = [(p, v) for p, v in leaves(d)]
+def _overlaps(path, touched) -> bool:
+    return any(path[:len(t)] == t or t[:len(path)] == path for t in touched)
+
+
+def _mutation(d, touched=()):
+    """A strategy of (path, new value or _DELETE, invalid: True/False/None, what) for dict d, on
+    a path apart from the ``touched`` ones (a later mutation must not undo or hide inside one)."""
+    items = [(p, v) for p, v in leaves(d) if not _overlaps(p, touched)]
 
     def for_leaf(item):
         path, value = item
@@ -180,9 +185,9 @@ def scenario_cases(draw) -> Case:
         return Case(preset, tomli_w.dumps(d).encode(), invalid=True, what=f"{n} fixed bodies")
     invalid, what, touched = False, [], []
     for _ in range(draw(st.integers(1, 3))):
-        path, value, bad, text = draw(_mutation(d))
-        if any(path[:len(t)] == t or t[:len(path)] == path for t in touched):
-            continue  # a later mutation must not undo (or hide inside) an earlier one
+        if not [p for p, _ in leaves(d) if not _overlaps(p, touched)]:
+            break
+        path, value, bad, text = draw(_mutation(d, touched))
         touched.append(path)
         _set(d, path, value)
         what.append(text)

@@ -239,6 +239,16 @@ def test_a_non_empty_folder_that_is_no_run_is_refused_without_force(tmp_path, ca
     assert not (out / "notes.txt").exists() and (out / "summary.json").exists()
 
 
+def test_out_never_replaces_the_working_directory_or_home(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "mine.txt").write_text("keep me")
+    path = _scenario_file(tmp_path)
+    for out in (".", str(tmp_path.parent), str(Path.home())):
+        code, err = _run(["run", str(path), "--out", out, "--no-plots", "--force"], capsys)
+        _one_line(err, "--out")
+    assert (tmp_path / "mine.txt").exists()
+
+
 def test_a_failure_inside_the_staged_folder_leaves_the_earlier_run(tmp_path):
     out = tmp_path / "o"
     out.mkdir()

@@ -80,6 +80,9 @@ def staged_folder(out, force: bool = False):
     """
     out = Path(out)
     check_folder_target(out)
+    if Path.cwd().resolve().is_relative_to(out.resolve()) or out.resolve() == Path.home().resolve():
+        raise field_error("--out", "a folder that holds neither the working directory nor the home folder "
+                          "(it is replaced as a whole)", str(out))
     if out.is_dir() and any(out.iterdir()) and not (force or _is_earlier_run(out)):
         raise field_error("--out", "an empty folder or an earlier run's (or give --force to replace it)",
                           f"{out} holds other files")

@@ -115,7 +115,8 @@ class Field:
             size_ok = isinstance(value, list) and (len(value) == 2 if kind == "pair" else len(value) <= self.max_items)
             if not size_ok:
                 raise field_error(path, self.allowed(), value)
-            item = {"names": Field("name"), "strings": Field("string")}.get(kind) or dataclasses.replace(self, kind="number")
+            item = {"names": Field("name"), "strings": Field("string")}.get(kind)
+            item = item or dataclasses.replace(self, kind="number")
             for i, v in enumerate(value):
                 item.check(f"{path}[{i}]", v)
         elif kind == "name-numbers":
@@ -246,7 +247,8 @@ SCENARIO: dict = {
     },
     "stops": {
         "crash_drop": _pos("m", 1e3, "altitude lost that counts as a crash"),
-        "condition_limit": Field("number", "", 1.0, 1e100, doc="condition number of the task matrix that stops the run (singular)"),
+        "condition_limit": Field("number", "", 1.0, 1e100,
+                                 doc="condition number of the task matrix that stops the run (singular)"),
         "joint_limits": Field("bool", doc="stop at the model's joint position limits"),
         "velocity_limits": Field("bool", doc="stop at the model's joint velocity limits"),
         "uav_translation": _pos("m", 1e3, "horizontal UAV travel that stops the run (absent: off)"),
@@ -373,7 +375,8 @@ SWEEP: dict = {
 SWEEP_PARAMETER: dict = {
     "path": Field("string", max_length=200, doc="dotted path of a base scenario field, e.g. controller.roll.kp"),
     # the lower bound (>= 1) is the sweep's own check, which says why (the range is empty)
-    "range": {"num": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of evenly spaced values from start to stop")},
+    "range": {"num": Field("integer", "", None, MAX_RUNS,
+                           doc="number (>= 1) of evenly spaced values from start to stop")},
     "random": {"n": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of uniform samples in [low, high)"),
                "seed": Field("integer", "", 0, 2**63 - 1, doc="random seed (default 0)")},
 }
@@ -420,7 +423,8 @@ def _step_budget(scenario) -> None:
 
 
 _step_budget.__doc__ = (f"The run's log, 8 bytes × (steps + 1) × (the kernel's columns + 4 per joint), is at most "
-                        f"{LOG_BUDGET_BYTES / 1024**3:g} GiB (a longer run or a smaller `dt` is refused before it starts).")
+                        f"{LOG_BUDGET_BYTES / 1024**3:g} GiB (a longer run or a smaller `dt` is refused "
+                        "before it starts).")
 
 
 def _weight_with_payload(scenario) -> None:
@@ -456,7 +460,8 @@ def _law_sets_have_mass(scenario) -> None:
     rows are zero: the start has no solution and the task stack is exactly singular)."""
     model, sets = scenario.model, scenario.bodies
     kinds = {law.kind for law in scenario.laws}
-    for key, needs in (("cog", kinds - {"zero-reaction-torque"}), ("torque", kinds & {"dynamic-slider", "reaction-wheel"}),
+    for key, needs in (("cog", kinds - {"zero-reaction-torque"}),
+                       ("torque", kinds & {"dynamic-slider", "reaction-wheel"}),
                        ("zrt", kinds & {"zero-reaction-torque"})):
         names = getattr(sets, key)
         if needs and not sum(model.body(b).mass for b in names if b != model.base.name) > 0:
@@ -586,7 +591,8 @@ def markdown() -> str:
 
 
 def _rows(items) -> list[str]:
-    return [f"| `{path}` | {f.allowed().replace('|', chr(92) + '|')} | {f.unit or '–'} | {f.doc} |" for path, f in items]
+    return [f"| `{path}` | {f.allowed().replace('|', chr(92) + '|')} | {f.unit or '–'} | {f.doc} |"
+            for path, f in items]
 
 
 def plugin_fields_missing() -> list[str]:

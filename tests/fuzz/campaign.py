@@ -40,24 +40,27 @@ from fuzz.cases import CLASSES, boundary_cases, classify, clean, cli_cases, scen
 import aerobalance  # noqa: E402
 
 
+def _tally_into(tally, examples, work: Path):
+    """The test body: classify one case into ``tally``, keep a few examples of each bad outcome."""
+    def one(case):
+        root = work / "case"
+        clean(root)
+        outcome, detail = classify(case, root)
+        tally[outcome] += 1
+        if outcome not in ("clear error", "ran") and len(examples[outcome]) < 5:
+            examples[outcome].append(f"{case.what} → {detail}")
+    return one
+
+
 def fuzz(n: int, seed: int, work: Path):
     """Classify n generated cases, half scenario files and half CLI arguments."""
     counts = {"files": collections.Counter(), "cli": collections.Counter()}
     examples = collections.defaultdict(list)
     for kind, strategy, share in (("files", scenario_cases(), n - n // 2), ("cli", cli_cases(), n // 2)):
-        @hypothesis_seed(seed)
-        @settings(max_examples=share, deadline=None, database=None, phases=[Phase.generate],
-                  suppress_health_check=list(HealthCheck))
-        @given(case=strategy)
-        def one(case):
-            root = work / "case"
-            clean(root)
-            outcome, detail = classify(case, root)
-            counts[kind][outcome] += 1
-            if outcome not in ("clear error", "ran") and len(examples[outcome]) < 5:
-                examples[outcome].append(f"{case.what} → {detail}")
-
-        one()
+        run = settings(max_examples=share, deadline=None, database=None, phases=[Phase.generate],
+                       suppress_health_check=list(HealthCheck))(given(case=strategy)(
+                           _tally_into(counts[kind], examples, work)))
+        hypothesis_seed(seed)(run)()
     return counts, examples
 
 

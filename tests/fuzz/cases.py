@@ -139,7 +139,8 @@ def _mutation(d, touched=()):
         elif isinstance(value, (int, float)):
             options += [_number_swaps(value).map(lambda t: (path, *t[:2], f"{name}: {t[2]}"))]
         elif isinstance(value, str):
-            options += [st.sampled_from([42, 1.5, True, ["x"]]).map(lambda v: (path, v, True, f"{name}: {v!r} for a string")),
+            options += [st.sampled_from([42, 1.5, True, ["x"]]).map(
+                            lambda v: (path, v, True, f"{name}: {v!r} for a string")),
                         st.sampled_from(["", "no-such-name", "a" * 5000, "x\ny", "../../x", "/tmp/abs"]).map(
                             lambda v: (path, v, None, f"{name}: string {v[:12]!r}"))]
         elif isinstance(value, list):

@@ -71,6 +71,7 @@ SILENT_OR_CRASHING = [
     ("start.ee", [0.15, -0.3, 0.0]),           # a broadcasting error
     ("dt", 10**400),                           # OverflowError
     ("name", "x" * 500),
+    ("trajectory.type", ["x"]),                # TypeError (unhashable) in the registry look-up
 ]
 
 

@@ -354,9 +354,11 @@ def _check(path: str, value, spec) -> None:
             where = f"{path}[{i}]" if spec.array else path
             if not isinstance(item, dict):
                 raise field_error(where, "a table", item)
-            fields = PLUGINS[spec.registry].get(item.get("type")) if isinstance(item.get("type"), str) else None
-            if fields is not None:
-                _check_table(f"{where}.", item, fields)
+            kind = item.get("type")
+            if kind is not None and not isinstance(kind, str):  # the registries are looked up by it
+                raise field_error(f"{where}.type", f"one of {', '.join(PLUGINS[spec.registry])}", kind)
+            if kind in PLUGINS[spec.registry]:
+                _check_table(f"{where}.", item, PLUGINS[spec.registry][kind])
     else:
         raise AssertionError(spec)
 

@@ -5,7 +5,7 @@
 * ``--cases`` generated inputs (half scenario files, half CLI arguments; ``tests/fuzz/cases.py``),
   each run in process for 20 steps and classified as clear error / unclear error / ran /
   silently wrong / hang or crash;
-* every accepted bound of every numeric field of the nine presets, run for 0.5 s;
+* every accepted bound of every numeric field of the nine presets, run for 0.2 s;
 * ``--kills`` runs of ``aerobalance run initial-2r`` (19 s, CSV and NPZ) killed with SIGKILL at a
   random moment, half of them into a folder that holds an earlier run, counting how many left a
   file at ``--out`` that looks complete but is not the whole of one run.
@@ -158,8 +158,9 @@ def markdown(n, counts, examples, bounds, kill, seed, elapsed, command) -> str:
     b_counts, b_examples = bounds
     lines += ["", "## Every accepted bound", "",
               "Each numeric field of the nine presets set, one at a time, to each bound the schema accepts",
-              "(low, high, −high, just above low; docs/scenario.md) and run for 0.5 s: values the compiled",
-              "loop must survive (it must end with a named cause, not divide by zero or overflow).", "",
+              "(low, high, −high, just above low; docs/scenario.md) and run for 0.2 s (NPZ output): values",
+              "the compiled loop must survive (it must end with a named cause, not divide by zero or overflow).",
+              "",
               "| outcome | cases |", "|---|---|"]
     lines += [f"| {c} | {b_counts[c]} |" for c in CLASSES] + [f"| total | {sum(b_counts.values())} |"]
     if b_examples:

@@ -248,11 +248,12 @@ def _field_at(path, d):
     return node if isinstance(node, schema.Field) else None
 
 
-def boundary_cases(duration: float = 0.5):
+def boundary_cases(duration: float = 0.2):
     """Every numeric field of every preset of :data:`PRESETS` at each bound the schema accepts
     (low, high, −high, just above low): accepted values the compiled loop must survive, run for
-    ``duration`` s. The schema defines the cases here; what is checked is that each one ends
-    cleanly (a named cause or a clear error), never a crash in the loop."""
+    ``duration`` s and written as NPZ (at dt = 1e-6 s that is 200,000 rows). The schema defines
+    the cases here; what is checked is that each one ends cleanly (a named cause or a clear
+    error), never a crash in the loop."""
     for preset in PRESETS:
         base = base_dict(preset)
         base["duration"] = duration
@@ -266,7 +267,7 @@ def boundary_cases(duration: float = 0.5):
                                  (spec.low or 0.0) + 1e-9} - {None}):
                 d = copy.deepcopy(base)
                 _set(d, path, bound)
-                yield Case(preset, tomli_w.dumps(d).encode(), invalid=None,
+                yield Case(preset, tomli_w.dumps(d).encode(), ["--format", "npz"], invalid=None,
                            what=f"{preset}: {'.'.join(map(str, path))} = {bound:g}")
 
 

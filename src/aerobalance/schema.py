@@ -11,6 +11,12 @@ make the compiled loop divide by zero) are :func:`check_relations`, called on co
 The model's own construction checks (``model.core``) and the plug-ins' ``validate`` keep the
 checks that need the model (a law's joint type, the body sets); this table adds the types and the
 upper bounds, and is the reference the documentation is written from.
+
+Why a table of our own and not pydantic or attrs validators: the scenario's pieces are plain frozen
+dataclasses, many of them plug-ins (laws, trajectories) registered by other modules; a schema
+library would need each re-declared or annotated, a second definition of every field, and its
+messages rewritten into the project's one-line form. The table is data (it also writes the
+reference page), walked by a few functions.
 """
 
 from __future__ import annotations

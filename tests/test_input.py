@@ -131,8 +131,8 @@ def test_a_law_on_a_massless_body_set_is_refused():
             s.replace(model=model, bodies=s.bodies)
 
 
-def test_every_plugin_parameter_is_in_the_schema():
-    assert schema.plugin_fields_missing() == []
+def test_every_scenario_field_and_plugin_parameter_is_in_the_schema():
+    assert schema.fields_missing() == []
 
 
 def test_every_preset_and_every_0_1_0_file_passes_the_schema():

@@ -259,6 +259,7 @@ SCENARIO: dict = {
         "velocity_limits": Field("bool", doc="stop at the model's joint velocity limits"),
         "uav_translation": _pos("m", 1e3, "horizontal UAV travel that stops the run (absent: off)"),
         "ee_error": _pos("m", 1e3, "end-effector tracking error that stops the run (absent: off)"),
+        "crash_roll": _pos("rad", 100.0, "|roll| that counts as a crash"),
     },
     "bodies": {
         "cog": Field("names", doc="bodies whose CoG the static laws balance (default: the arm chain)"),
@@ -273,7 +274,7 @@ SCENARIO: dict = {
     },
 }
 
-# The plug-ins' parameters, by registry, type and field (tests/test_schema.py checks that every
+# The plug-ins' parameters, by registry, type and field (tests/test_input.py checks that every
 # dataclass field of every registered law and trajectory is here)
 PLUGINS: dict[str, dict[str, dict[str, Field]]] = {
     "laws": {
@@ -422,7 +423,7 @@ def _at_least_one_step(scenario) -> None:
 
 
 def _step_budget(scenario) -> None:
-    from .kernel import NCOL
+    from .layout import NCOL
     dt, duration = scenario.dt, scenario.run_duration
     max_steps = LOG_BUDGET_BYTES // (8 * (NCOL + 4 * scenario.model.n_joints)) - 1
     if duration / dt > max_steps:
@@ -603,12 +604,22 @@ def _rows(items) -> list[str]:
             for path, f in items]
 
 
-def plugin_fields_missing() -> list[str]:
-    """Registered plug-in parameters without a :data:`PLUGINS` entry (should be none)."""
-    from .balancing import REGISTRY
-    from .trajectories import TRAJECTORIES
+def fields_missing() -> list[str]:
+    """Scenario fields and built-in plug-in parameters without an entry here (should be none). A
+    user's plug-in (docs/extending.md) is checked by its own ``from_dict``/``validate``."""
+    from . import scenario as sc
+    from .balancing import BUILTIN as LAWS
+    from .trajectories.registry import BUILTIN as TRAJECTORIES
     missing = []
-    for registry, classes in (("laws", REGISTRY), ("trajectory", TRAJECTORIES)):
+    parts = {"": sc.Scenario, "controller.": sc.Controller, "controller.altitude.": sc.PID,
+             "controller.roll.": sc.PID, "solver.": sc.Solver, "start.": sc.Start, "stops.": sc.Stops,
+             "bodies.": sc.BodySets, "payload.": sc.Payload}
+    for prefix, cls in parts.items():
+        node = SCENARIO
+        for key in prefix.split(".")[:-1]:
+            node = node[key]
+        missing += [f"{prefix}{f.name}" for f in dataclasses.fields(cls) if f.name not in node]
+    for registry, classes in (("laws", {c.kind: c for c in LAWS}), ("trajectory", {c.type: c for c in TRAJECTORIES})):
         for kind, cls in classes.items():
             for f in dataclasses.fields(cls):
                 if f.name not in PLUGINS[registry].get(kind, {}):

@@ -132,7 +132,11 @@ def test_a_law_on_a_massless_body_set_is_refused():
 
 
 def test_every_scenario_field_and_plugin_parameter_is_in_the_schema():
-    assert schema.fields_missing() == []
+    from aerobalance import scenario as sc
+    parts = {"": sc.Scenario, "controller.": sc.Controller, "controller.altitude.": sc.PID,
+             "controller.roll.": sc.PID, "solver.": sc.Solver, "start.": sc.Start, "stops.": sc.Stops,
+             "bodies.": sc.BodySets, "payload.": sc.Payload}
+    assert schema.fields_missing(parts) == []
 
 
 def test_every_preset_and_every_0_1_0_file_passes_the_schema():

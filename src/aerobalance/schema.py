@@ -604,16 +604,14 @@ def _rows(items) -> list[str]:
             for path, f in items]
 
 
-def fields_missing() -> list[str]:
-    """Scenario fields and built-in plug-in parameters without an entry here (should be none). A
-    user's plug-in (docs/extending.md) is checked by its own ``from_dict``/``validate``."""
-    from . import scenario as sc
+def fields_missing(parts: dict[str, type]) -> list[str]:
+    """Fields of the scenario's dataclasses (``parts``: {'controller.': Controller, …}, from the
+    caller: the scenario module sits above this one) and of the built-in plug-ins without an entry
+    here (should be none). A user's plug-in (docs/extending.md) is checked by its own
+    ``from_dict``/``validate``."""
     from .balancing import BUILTIN as LAWS
     from .trajectories.registry import BUILTIN as TRAJECTORIES
     missing = []
-    parts = {"": sc.Scenario, "controller.": sc.Controller, "controller.altitude.": sc.PID,
-             "controller.roll.": sc.PID, "solver.": sc.Solver, "start.": sc.Start, "stops.": sc.Stops,
-             "bodies.": sc.BodySets, "payload.": sc.Payload}
     for prefix, cls in parts.items():
         node = SCENARIO
         for key in prefix.split(".")[:-1]:

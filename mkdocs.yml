@@ -73,5 +73,7 @@ nav:
       - Validation in MuJoCo: validation.md
       - Design sweeps: sweeps.md
   - Extending: extending.md
+  - Scenario files: scenario.md
+  - Reliability: reliability.md
   - API reference:
       - reference/index.md

@@ -195,6 +195,9 @@ def main() -> None:
     command += f" --out {args.out}" if args.out else ""
     work = Path(tempfile.mkdtemp(prefix="aerobalance-fuzz-"))
     try:
+        # compile the loop first: a changed kernel takes ~30 s to compile, which the time box of
+        # the first case would count as a hang
+        aerobalance.simulate(aerobalance.preset("initial-2r", duration=0.01))
         start = time.perf_counter()
         counts, examples = fuzz(args.cases, args.seed, work)
         elapsed = time.perf_counter() - start

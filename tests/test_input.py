@@ -185,7 +185,7 @@ def test_a_folder_given_as_scenario_or_sweep_is_one_line(tmp_path, capsys):
     (["--duration", "0"], "argument --duration: must be > 0"),          # ran the default 19 s before
     (["--duration", "nan"], "argument --duration: must be a finite number"),
     (["--duration", "1e9"], "argument --duration: must be <= 1e+06 s"),  # 7.3 TiB asked before
-    (["--format", "xyz"], "format: must be one of csv, npz, mat"),        # failed after the run before
+    (["--format", "xyz"], "format: must be one of csv, npz, parquet, mat"),  # failed after the run before
 ])
 def test_bad_flags_are_one_line_before_anything_runs(tmp_path, capsys, argv, words):
     path = _scenario_file(tmp_path)

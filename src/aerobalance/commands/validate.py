@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from . import scenario_arg
+from . import scenario_arg, seconds
 
 DURATION = 10.0                   # s: the figure-eight of presets validated by default (issue 8)
 
@@ -36,11 +36,11 @@ def add(sub):
     p = sub.add_parser("validate", help="replay a run in MuJoCo and compare UAV x, y and roll")
     p.add_argument("scenario", nargs="?", help="preset name or scenario .toml (not with --all)")
     p.add_argument("--all", action="store_true", help="every registered preset, as a table")
-    p.add_argument("--duration", type=float, default=None,
+    p.add_argument("--duration", type=seconds(), default=None,
                    help="figure-eight period / run length, s (default: 10 for presets, the file's own)")
     p.add_argument("--out", default=None, help="output folder (default out/validate[/<name>])")
     p.add_argument("--dt-study", action="store_true", help="repeat at our Δt = 1, 0.5, 0.25 ms")
-    p.add_argument("--timestep", type=float, default=2.5e-4, help="largest MuJoCo RK4 step, s (default 2.5e-4)")
+    p.add_argument("--timestep", type=seconds(0.1), default=2.5e-4, help="largest MuJoCo RK4 step, s (default 2.5e-4)")
     p.add_argument("--full", action="store_true",
                    help="compare all that ran, also past a condition of 1e4 or a joint acceleration of 1e3")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
@@ -65,7 +65,8 @@ def _scenarios(args):
 
 
 def _file_name(name: str) -> str:
-    return name.replace("/", "_")
+    from ..outputs import safe_name
+    return safe_name(name).replace("/", "_")  # '..' or an absolute name stays under out/validate
 
 
 def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None:

@@ -49,24 +49,23 @@ DLS_LAMBDA, NS_GAIN = 2e-3, 300.0  # the values chosen for initial-3r-dls and in
 def arm_geometry(model):
     """Link lengths l_k (m) and CoG weights w_k of the serial 3R arm (x_G = Σ w_k l_k cos θ_k)."""
     links = [model.body(f"link{i}") for i in (1, 2, 3)]
-    lengths = [model.body("link2").joint.origin[0], model.body("link3").joint.origin[0],
-               model.point("ee").position[0]]
+    lengths = [model.body("link2").joint.origin[0], model.body("link3").joint.origin[0], model.point("ee").position[0]]
     masses = np.array([b.mass for b in links])
     # link k contributes its own CoG (com along the link) and carries every later link at its tip
-    w = [(links[k].mass * links[k].com[0] / lengths[k] + masses[k + 1:].sum()) / masses.sum() for k in range(3)]
+    w = [(links[k].mass * links[k].com[0] / lengths[k] + masses[k + 1 :].sum()) / masses.sum() for k in range(3)]
     return np.array(lengths), np.array(w)
 
 
 def branch_guess(model, q1, sign, ee=(0.15, -0.30)):
     """Joints q2, q3 (rad) that put the end-effector at ``ee`` with q1 fixed; elbow q3 sign ``sign``."""
-    l, _ = arm_geometry(model)
+    lengths, _ = arm_geometry(model)
     a = q1 - math.pi / 2  # joint 1 hangs down at q1 = 0 (docs/assumptions.md)
-    d = np.asarray(ee) - l[0] * np.array([math.cos(a), math.sin(a)])
-    c3 = (d @ d - l[1] ** 2 - l[2] ** 2) / (2 * l[1] * l[2])
+    d = np.asarray(ee) - lengths[0] * np.array([math.cos(a), math.sin(a)])
+    c3 = (d @ d - lengths[1] ** 2 - lengths[2] ** 2) / (2 * lengths[1] * lengths[2])
     if abs(c3) > 1:
         return None
     q3 = sign * math.acos(c3)
-    q2 = math.atan2(d[1], d[0]) - math.atan2(l[2] * math.sin(q3), l[1] + l[2] * math.cos(q3)) - a
+    q2 = math.atan2(d[1], d[0]) - math.atan2(lengths[2] * math.sin(q3), lengths[1] + lengths[2] * math.cos(q3)) - a
     return (q2 + math.pi) % (2 * math.pi) - math.pi, q3
 
 
@@ -87,10 +86,17 @@ def measure(scenario) -> dict:
         return {"termination": "no-start", "error": str(exc)}
     s = r.summary
     speeds = {j: v for j, v in s["max_joint_speed"].items() if j != "qc"}
-    return {"termination": s["termination"], "time": s["simulated_time"], "completed": s["termination"] == "completed",
-            "max_speed": max(speeds.values()), "max_speed_joint": max(speeds, key=speeds.get),
-            "max_roll_deg": s["max_abs_roll_deg"], "max_dx": s["max_abs_dx"], "ee_max_error": s["ee_max_error"],
-            "condition_at_stop": s["condition_at_stop"]}
+    return {
+        "termination": s["termination"],
+        "time": s["simulated_time"],
+        "completed": s["termination"] == "completed",
+        "max_speed": max(speeds.values()),
+        "max_speed_joint": max(speeds, key=speeds.get),
+        "max_roll_deg": s["max_abs_roll_deg"],
+        "max_dx": s["max_abs_dx"],
+        "ee_max_error": s["ee_max_error"],
+        "condition_at_stop": s["condition_at_stop"],
+    }
 
 
 def both(name, **changes) -> list[dict]:
@@ -98,7 +104,9 @@ def both(name, **changes) -> list[dict]:
 
 
 def zrt(name, gravity):
-    return (ZeroReactionTorque(gravity=gravity),) + tuple(l for l in ab.preset(name).laws if l.kind != "zero-reaction-torque")
+    return (ZeroReactionTorque(gravity=gravity),) + tuple(
+        law for law in ab.preset(name).laws if law.kind != "zero-reaction-torque"
+    )
 
 
 # --- the knobs ------------------------------------------------------------------------------------
@@ -109,8 +117,14 @@ CASES = (("initial-3r", True, GUESS), ("initial-3r", False, 0.75), ("sliding-bat
 
 
 def case_changes(name, gravity, start):
-    laws = (ZeroReactionTorque(gravity=gravity),) + tuple(x for x in ab.preset(name).laws if x.kind != "zero-reaction-torque")
-    st = Start(guess=(("q1", 0.3), ("q2", 0.8), ("q3", 0.5))) if start == GUESS else start_fixed_q1(ab.preset(name), start, 1)
+    laws = (ZeroReactionTorque(gravity=gravity),) + tuple(
+        x for x in ab.preset(name).laws if x.kind != "zero-reaction-torque"
+    )
+    st = (
+        Start(guess=(("q1", 0.3), ("q2", 0.8), ("q3", 0.5)))
+        if start == GUESS
+        else start_fixed_q1(ab.preset(name), start, 1)
+    )
     return {"laws": laws, "start": st}
 
 
@@ -137,27 +151,42 @@ def sweep_start(q1_grid):
 def square_branches(name="initial-3r"):
     """The distinct solutions of the square initial-3r start (EE + arm CoG under the UAV CoG)."""
     from aerobalance.simulate import solve_start
+
     laws = case_changes(name, True, GUESS)["laws"]
     found = []
     for g in np.stack(np.meshgrid(*[np.linspace(-1.5, 1.5, 5)] * 3), -1).reshape(-1, 3):
         try:
-            q = solve_start(ab.preset(name, laws=laws, start=Start(guess=tuple(zip(("q1", "q2", "q3"), map(float, g))))))
+            q = solve_start(
+                ab.preset(name, laws=laws, start=Start(guess=tuple(zip(("q1", "q2", "q3"), map(float, g)))))
+            )
         except ModelError:
             continue
         qm = (q[3:] + math.pi) % (2 * math.pi) - math.pi
         if not any(np.allclose(qm, f, atol=1e-6) for f in found):
             found.append(qm)
-    return [{"q": [float(v) for v in qm],
-             "runs": both(name, laws=laws, start=Start(guess=tuple(zip(("q1", "q2", "q3"), map(float, qm)))))}
-            for qm in found]
+    return [
+        {
+            "q": [float(v) for v in qm],
+            "runs": both(name, laws=laws, start=Start(guess=tuple(zip(("q1", "q2", "q3"), map(float, qm))))),
+        }
+        for qm in found
+    ]
 
 
 def sweep(values, changes):
     """One knob over ``values`` for every case; ``changes(value)`` gives the scenario fields per period."""
-    return {label(*case): [{"value": float(v),
-                            "runs": [measure(ab.preset(case[0], duration=d, **case_changes(*case), **changes(v, d)))
-                                     for d in DURATIONS]} for v in values]
-            for case in CASES}
+    return {
+        label(*case): [
+            {
+                "value": float(v),
+                "runs": [
+                    measure(ab.preset(case[0], duration=d, **case_changes(*case), **changes(v, d))) for d in DURATIONS
+                ],
+            }
+            for v in values
+        ]
+        for case in CASES
+    }
 
 
 def sweep_size(scales):
@@ -169,8 +198,13 @@ def sweep_damping(lams):
 
 
 def sweep_nullspace(gains):
-    return [{"value": float(k), "runs": both("initial-3r-nullspace", solver=Solver("weighted-min-norm", nullspace_gain=float(k)))}
-            for k in gains]
+    return [
+        {
+            "value": float(k),
+            "runs": both("initial-3r-nullspace", solver=Solver("weighted-min-norm", nullspace_gain=float(k))),
+        }
+        for k in gains
+    ]
 
 
 def gravity_stop_points(scales=(1.0, 0.5, 0.25)):
@@ -180,9 +214,26 @@ def gravity_stop_points(scales=(1.0, 0.5, 0.25)):
         start = Start(guess=tuple(zip(("q1", "q2", "q3"), b["q"])))
         for d in DURATIONS:
             for sc in scales:
-                r = ab.simulate(ab.preset("initial-3r", duration=d, laws=case_changes("initial-3r", True, GUESS)["laws"],
-                                          start=start, trajectory=FigureEight(d, 0.10 * sc, 0.05 * sc)))
-                rows.append((b["q"][0], d, sc, r.termination, float(r.t[-1]), float(r["ee_x_des"][-1]), float(r["ee_y_des"][-1])))
+                r = ab.simulate(
+                    ab.preset(
+                        "initial-3r",
+                        duration=d,
+                        laws=case_changes("initial-3r", True, GUESS)["laws"],
+                        start=start,
+                        trajectory=FigureEight(d, 0.10 * sc, 0.05 * sc),
+                    )
+                )
+                rows.append(
+                    (
+                        b["q"][0],
+                        d,
+                        sc,
+                        r.termination,
+                        float(r.t[-1]),
+                        float(r["ee_x_des"][-1]),
+                        float(r["ee_y_des"][-1]),
+                    )
+                )
     return rows
 
 
@@ -206,15 +257,21 @@ def _timed(fn, arg):
 # --- quasi-static feasibility of the gravity row ----------------------------------------------------
 def zero_torque_region(model, n=500):
     """End-effector points (m, from the UAV CoG) where a 3R configuration has its CoG under r_B."""
-    l, w = arm_geometry(model)
+    lengths, w = arm_geometry(model)
     t2, t3 = np.meshgrid(np.linspace(-math.pi, math.pi, n), np.linspace(-math.pi, math.pi, n))
-    c1 = -(w[1] * l[1] * np.cos(t2) + w[2] * l[2] * np.cos(t3)) / (w[0] * l[0])
+    c1 = -(w[1] * lengths[1] * np.cos(t2) + w[2] * lengths[2] * np.cos(t3)) / (w[0] * lengths[0])
     ok = np.abs(c1) <= 1
     pts = []
     for s in (1, -1):
         t1 = np.arctan2(s * np.sqrt(1 - c1[ok] ** 2), c1[ok])
-        pts.append(np.column_stack([l[0] * np.cos(t1) + l[1] * np.cos(t2[ok]) + l[2] * np.cos(t3[ok]),
-                                    l[0] * np.sin(t1) + l[1] * np.sin(t2[ok]) + l[2] * np.sin(t3[ok])]))
+        pts.append(
+            np.column_stack(
+                [
+                    lengths[0] * np.cos(t1) + lengths[1] * np.cos(t2[ok]) + lengths[2] * np.cos(t3[ok]),
+                    lengths[0] * np.sin(t1) + lengths[1] * np.sin(t2[ok]) + lengths[2] * np.sin(t3[ok]),
+                ]
+            )
+        )
     return np.vstack(pts)
 
 
@@ -242,8 +299,14 @@ def figure_start(res, path):
     for j, (case, rows) in enumerate(res.items()):
         for sign, color in ((1, "tab:blue"), (-1, "tab:red")):
             sel = [r for r in rows if r["branch"] == sign]
-            _plot_runs(axes[0, j], axes[1, j], [r["q1"] for r in sel], [r["runs"] for r in sel],
-                       f"q3 {'>' if sign > 0 else '<'} 0", color)
+            _plot_runs(
+                axes[0, j],
+                axes[1, j],
+                [r["q1"] for r in sel],
+                [r["runs"] for r in sel],
+                f"q3 {'>' if sign > 0 else '<'} 0",
+                color,
+            )
         chosen = CASES[j + 1][2]
         for ax in axes[:, j]:
             ax.axvline(chosen, color="0.3", lw=0.8, ls="-.")
@@ -253,8 +316,11 @@ def figure_start(res, path):
         _speed_axis(axes[1, j])
     axes[0, 0].set_ylabel("survived fraction of the run")
     axes[0, 0].legend(fontsize=7, loc="lower left")
-    fig.suptitle("Redundant start: survival and peak joint speed vs the free start joint q1 "
-                 "(dots: completed runs; solid 19 s, dashed 10 s)", fontsize=11)
+    fig.suptitle(
+        "Redundant start: survival and peak joint speed vs the free start joint q1 "
+        "(dots: completed runs; solid 19 s, dashed 10 s)",
+        fontsize=11,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -323,7 +389,9 @@ def figure_region(model, size_res, path):
     ax.plot(pts[:, 0], pts[:, 1], ",", color="0.75")
     th = np.linspace(0, 2 * math.pi, 400)
     for s, color in ((1.0, "tab:red"), (0.5, "tab:orange"), (0.25, "tab:green")):
-        ax.plot(0.15 + 0.10 * s * np.sin(th), -0.30 + 0.05 * s * np.sin(2 * th), color=color, label=f"figure-eight × {s}")
+        ax.plot(
+            0.15 + 0.10 * s * np.sin(th), -0.30 + 0.05 * s * np.sin(2 * th), color=color, label=f"figure-eight × {s}"
+        )
     near = pts[np.abs(pts[:, 1] + 0.30) < 0.05]
     xmax = near[:, 0].max()
     ax.axvline(xmax, color="k", ls=":", lw=1)
@@ -335,8 +403,10 @@ def figure_region(model, size_res, path):
     ax.set_ylim(-0.52, 0.12)
     ax.set_xlabel("end-effector x from the UAV CoG, m")
     ax.set_ylabel("end-effector y, m")
-    ax.set_title("Grey: EE points where the 3R arm can hang with its CoG\nunder the UAV CoG "
-                 "(zero shoulder torque at rest)", fontsize=10)
+    ax.set_title(
+        "Grey: EE points where the 3R arm can hang with its CoG\nunder the UAV CoG (zero shoulder torque at rest)",
+        fontsize=10,
+    )
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -355,7 +425,8 @@ def _cell(r):
 def print_table(title, rows, key):
     print(f"\n{title}\n\n| {key} | 19 s: end, peak rad/s | 10 s: end, peak rad/s |\n|---|---|---|")
     for r in rows:
-        print(f"| {r[key] if not isinstance(r[key], float) else f'{r[key]:.4g}'} | {_cell(r['runs'][0])} | {_cell(r['runs'][1])} |")
+        value = r[key] if not isinstance(r[key], float) else f"{r[key]:.4g}"
+        print(f"| {value} | {_cell(r['runs'][0])} | {_cell(r['runs'][1])} |")
 
 
 def main(argv=None):
@@ -371,14 +442,25 @@ def main(argv=None):
         "damping": sweep_damping(np.logspace(-4, -1.5, 11)),
         "nullspace": sweep_nullspace([0, 1, 3, 10, 30, 100, 300, 1000, 3000, 10000]),
         "gravity_stop_points": gravity_stop_points(),
-        "us_per_step": us_per_step([n for n in ab.preset_names() if "3r" in n and "/" not in n] + ["initial-2r", "arm-on-slider"]),
+        "us_per_step": us_per_step(
+            [n for n in ab.preset_names() if "3r" in n and "/" not in n] + ["initial-2r", "arm-on-slider"]
+        ),
     }
-    res["zero_torque_xmax"] = figure_region(ab.preset("initial-3r").model, res["size"], out / "redundant_zrt_region.png")
+    res["zero_torque_xmax"] = figure_region(
+        ab.preset("initial-3r").model, res["size"], out / "redundant_zrt_region.png"
+    )
     figure_start(res["start"], out / "redundant_start.png")
-    figure_knob(res["size"], out / "redundant_size.png", "figure-eight scale (× ax = 0.10 m, ay = 0.05 m)",
-                "Trajectory size")
-    figure_knob(res["damping"], out / "redundant_dls.png", "DLS damping λ", "Damped least squares", logx=True,
-                mark=(DLS_LAMBDA, f"initial-3r-dls λ = {DLS_LAMBDA:g}"))
+    figure_knob(
+        res["size"], out / "redundant_size.png", "figure-eight scale (× ax = 0.10 m, ay = 0.05 m)", "Trajectory size"
+    )
+    figure_knob(
+        res["damping"],
+        out / "redundant_dls.png",
+        "DLS damping λ",
+        "Damped least squares",
+        logx=True,
+        mark=(DLS_LAMBDA, f"initial-3r-dls λ = {DLS_LAMBDA:g}"),
+    )
     figure_damping_roll(res["damping"], out / "redundant_dls_roll.png")
     figure_nullspace(res["nullspace"], out / "redundant_nullspace.png")
     (out / "redundant_study.json").write_text(json.dumps(res, indent=1, default=float) + "\n")

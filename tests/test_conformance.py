@@ -15,7 +15,7 @@ import copy
 import dataclasses
 import math
 import tomllib
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -35,7 +35,7 @@ START_TOL = 1e-9  # what solve_start demands of every residual
 AT_REST = 1e-12  # rad of roll a law may leave at rest over its first steps (round-off)
 
 
-@lru_cache(maxsize=None)
+@cache
 def example(kind: str):
     """(scenario, law): the law's own example or the first preset using it, cut to ``SHORT`` seconds."""
     own = registry()[kind].example()
@@ -46,15 +46,17 @@ def example(kind: str):
         for law in s.laws:
             if law.kind == kind:
                 return s.replace(duration=SHORT), law
-    pytest.fail(f"balancing law '{kind}' is registered but no preset uses it: add a preset "
-                "(a file in src/aerobalance/presets/) so the conformance suite can run it")
+    pytest.fail(
+        f"balancing law '{kind}' is registered but no preset uses it: add a preset "
+        "(a file in src/aerobalance/presets/) so the conformance suite can run it"
+    )
 
 
 def _sets(s):
     return SetTable(s.model, s.bodies)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _run(kind: str):
     return ab.simulate(example(kind)[0])
 
@@ -141,7 +143,7 @@ def test_rows_hook_writes_exactly_its_n_rows(kind):
     written = np.isfinite(A).all(axis=1) & np.isfinite(b)
     untouched = np.isnan(A).all(axis=1) & np.isnan(b)
     mine = np.zeros(len(b), bool)
-    mine[r0:r0 + type(law).n_rows] = True
+    mine[r0 : r0 + type(law).n_rows] = True
     assert written[mine].all() and untouched[~mine].all(), (written, untouched)
 
 
@@ -149,6 +151,7 @@ def test_rows_hook_writes_exactly_its_n_rows(kind):
 def test_at_rest_from_the_first_step(kind):
     s, _ = example(kind)
     from aerobalance.trajectories import Hold
+
     r = ab.simulate(s.replace(trajectory=Hold(time=0.2), duration=None))
     assert r.termination == "completed", r.line()
     assert np.abs(r["roll"]).max() <= AT_REST

@@ -17,7 +17,9 @@ import pytest
 import tomli_w
 
 import aerobalance as ab
-from aerobalance import cli, kernel as K, kinematics as kin
+from aerobalance import cli
+from aerobalance import kernel as K
+from aerobalance import kinematics as kin
 from aerobalance.model import ModelError, model_from_dict, model_to_dict, uam
 from aerobalance.results import Result, load_timeseries
 from aerobalance.scenario import PID, Controller, scenario_from_dict
@@ -155,8 +157,9 @@ def test_initial_2r_starts_in_equilibrium():
     model = s.model
     ee = model.point("ee")
     assert np.all(q0[:3] == 0.0)
-    np.testing.assert_allclose(kin.point_position(model, q0, ee.body, ee.position) - q0[:2], (0.15, -0.30),
-                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        kin.point_position(model, q0, ee.body, ee.position) - q0[:2], (0.15, -0.30), rtol=0, atol=1e-12
+    )
     assert q0[3 + model.joint_index("q2")] > 0  # the elbow branch of docs/assumptions.md
     # the roll integrator carries the arm's gravity moment about the UAV CoG (docs/design.md: equilibrium start)
     gravity_moment = -(kin.system_cog(model, q0)[0] - q0[0]) * model.total_mass * model.gravity
@@ -169,13 +172,15 @@ def test_initial_2r_starts_in_equilibrium():
     par = compile_scenario(held, q0).par.copy()
     par[K.P_IPHI0] = 0.0
     unloaded = _run_with(held, par=par)
-    print(f"\ninitial-2r: static arm moment {gravity_moment:.4f} N m; at rest with the roll integrator not "
-          f"preloaded the peak roll is {np.abs(unloaded['roll']).max():.2e} rad")
+    print(
+        f"\ninitial-2r: static arm moment {gravity_moment:.4f} N m; at rest with the roll integrator not "
+        f"preloaded the peak roll is {np.abs(unloaded['roll']).max():.2e} rad"
+    )
     assert np.abs(unloaded["roll"]).max() > 1e-3  # measured 2.3e-3 rad
 
 
 # period (s) -> end-effector max error bound (m), ~2× the measured value
-EE_BOUND = {19.0: 1e-4, 10.0: 3e-4}   # measured 4.85e-5 m and 1.50e-4 m
+EE_BOUND = {19.0: 1e-4, 10.0: 3e-4}  # measured 4.85e-5 m and 1.50e-4 m
 
 
 @pytest.fixture(scope="module")
@@ -193,9 +198,11 @@ def test_initial_2r_follows_the_figure_eight(figure_eights, period):
     assert s["termination"] == "completed" and s["simulated_time"] == pytest.approx(period)
     des = np.column_stack([r["ee_x_des"], r["ee_y_des"]])
     assert np.ptp(des[:, 0]) == pytest.approx(0.2, rel=1e-3) and np.ptp(des[:, 1]) == pytest.approx(0.1, rel=1e-3)
-    print(f"\ninitial-2r {period:g} s: ee max error {s['ee_max_error']:.3e} m (rms {s['ee_rms_error']:.3e}), "
-          f"peak roll {s['max_abs_roll']:.4e} rad ({s['max_abs_roll_deg']:.3f} deg), "
-          f"UAV drift |dx| {s['max_abs_dx']:.4f} m, |dy| {s['max_abs_dy']:.2e} m")
+    print(
+        f"\ninitial-2r {period:g} s: ee max error {s['ee_max_error']:.3e} m (rms {s['ee_rms_error']:.3e}), "
+        f"peak roll {s['max_abs_roll']:.4e} rad ({s['max_abs_roll_deg']:.3f} deg), "
+        f"UAV drift |dx| {s['max_abs_dx']:.4f} m, |dy| {s['max_abs_dy']:.2e} m"
+    )
     assert s["ee_max_error"] <= EE_BOUND[period]
     assert s["max_abs_roll"] > 1e-3  # measured 6.7e-3 rad (19 s), 2.1e-2 rad (10 s)
 
@@ -300,6 +307,7 @@ def test_singular_ends_the_run_with_its_condition_number():
     condition estimate 3.2e6 > the limit). Rows up to the last solvable step are kept; the step
     whose matrix was singular is not logged."""
     from aerobalance.balancing import ZeroReactionTorque
+
     guess = ab.preset("initial-3r-dls").start.guess  # the square 3R start
     s = ab.preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), start=ab.scenario.Start(guess=guess))
     r = ab.simulate(s)
@@ -314,10 +322,33 @@ def test_singular_ends_the_run_with_its_condition_number():
 # --- CLI, in process ------------------------------------------------------------------------------------------
 
 
-SUMMARY_FIELDS = ("max_abs_roll", "max_abs_dx", "max_abs_dy", "ee_rms_error", "ee_max_error", "max_joint_speed",
-                  "termination", "version", "scenario_hash")
-LEADING_COLUMNS = ["t", "x", "y", "roll", "q1", "q2", "q1_vel", "q2_vel", "ee_x", "ee_y", "ee_x_des", "ee_y_des",
-                   "U1", "U2"]
+SUMMARY_FIELDS = (
+    "max_abs_roll",
+    "max_abs_dx",
+    "max_abs_dy",
+    "ee_rms_error",
+    "ee_max_error",
+    "max_joint_speed",
+    "termination",
+    "version",
+    "scenario_hash",
+)
+LEADING_COLUMNS = [
+    "t",
+    "x",
+    "y",
+    "roll",
+    "q1",
+    "q2",
+    "q1_vel",
+    "q2_vel",
+    "ee_x",
+    "ee_y",
+    "ee_x_des",
+    "ee_y_des",
+    "U1",
+    "U2",
+]
 
 
 def test_cli_run_writes_every_output_and_reruns_identically(tmp_path, capsys):
@@ -341,11 +372,12 @@ def test_cli_run_writes_every_output_and_reruns_identically(tmp_path, capsys):
     assert "conventions" in model and model["conventions"]["joint_order"] == ["q1", "q2"]
     csv_cols = load_timeseries(out / "timeseries.csv")
     npz_cols = load_timeseries(out / "timeseries.npz")
-    assert list(csv_cols)[:len(LEADING_COLUMNS)] == LEADING_COLUMNS
+    assert list(csv_cols)[: len(LEADING_COLUMNS)] == LEADING_COLUMNS
     assert list(csv_cols) == list(npz_cols)
     for k in npz_cols:
         assert np.array_equal(csv_cols[k], npz_cols[k]), k  # the CSV keeps every digit
     from scipy.io import loadmat
+
     mat = loadmat(out / "timeseries.mat")
     assert np.array_equal(mat["roll"].ravel(), npz_cols["roll"])
     # the written scenario runs again to the same time series, bit for bit

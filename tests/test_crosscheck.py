@@ -14,7 +14,7 @@ a separate test bounds what the floor changes.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -26,13 +26,14 @@ from aerobalance.model import Base, Body, Joint, Model, Point, uam
 from aerobalance.validation import mjcf
 from aerobalance.validation.pinocchio_model import to_pinocchio
 
-TOL = 1e-10      # engines against each other (exact algorithms, round-off only)
-FD_TOL = 1e-8    # central differences, eps = 1e-6: truncation O(eps²), round-off O(1e-16/eps)
+TOL = 1e-10  # engines against each other (exact algorithms, round-off only)
+FD_TOL = 1e-8  # central differences, eps = 1e-6: truncation O(eps²), round-off O(1e-16/eps)
 FD_EPS = 1e-6
 N_STATES = 8
 
-PRESETS = [(arm, mech) for arm in ("2r", "3r")
-           for mech in ("fixed-battery", "slider", "pendulum", "wheel", "arm-on-slider")]
+PRESETS = [
+    (arm, mech) for arm in ("2r", "3r") for mech in ("fixed-battery", "slider", "pendulum", "wheel", "arm-on-slider")
+]
 PRESETS.append(("2r", "dual-arm"))
 
 
@@ -41,7 +42,7 @@ def _branchy_tree() -> Model:
     rev, pri, fix = "revolute", "prismatic", "fixed"
     bodies = [
         Body("a", "uav", Joint(rev, (0.05, -0.02), 0.3, "qa"), 0.7, 0.01, (0.1, 0.03)),
-        Body("wheel", "uav", Joint(rev, (0.0, 0.0), 0.0, "qw"), 0.0, 0.01),        # massless
+        Body("wheel", "uav", Joint(rev, (0.0, 0.0), 0.0, "qw"), 0.0, 0.01),  # massless
         Body("s2", "uav", Joint(pri, (-0.1, -0.05), 2.0, "qs2"), 0.6, 0.003, (0.0, 0.02)),
         Body("plate", "uav", Joint(fix, (0.0, 0.04), 0.2), 0.8, 0.004, (0.01, -0.01)),
         Body("s", "a", Joint(pri, (0.2, 0.01), -0.4, "qs"), 0.4, 0.002, (0.02, -0.015)),
@@ -50,8 +51,7 @@ def _branchy_tree() -> Model:
         Body("ss", "s", Joint(pri, (0.0, 0.0), 0.9, "qss"), 0.2, 0.0005, (0.01, 0.0)),
         Body("c", "f", Joint(rev, (0.1, -0.03), 1.1, "qc"), 0.25, 0.0015, (0.08, 0.01)),
     ]
-    points = (Point("ee", "c", (0.18, 0.02)), Point("tool", "f", (0.03, -0.01)),
-              Point("tip", "bob", (0.15, 0.0)))
+    points = (Point("ee", "c", (0.18, 0.02)), Point("tool", "f", (0.03, -0.01)), Point("tip", "bob", (0.15, 0.0)))
     return Model("branchy", Base("uav", 3.0, 0.2), tuple(bodies), points)
 
 
@@ -61,11 +61,22 @@ def _random_tree(seed: int, n_bodies: int = 8) -> Model:
     bodies, names = [], ["uav"]
     for i in range(n_bodies):
         kind = ("revolute", "prismatic", "fixed")[rng.choice(3, p=(0.5, 0.3, 0.2))]
-        joint = Joint(kind, tuple(rng.uniform(-0.2, 0.2, 2)), float(rng.uniform(-math.pi, math.pi)),
-                      None if kind == "fixed" else f"j{i}")
-        bodies.append(Body(f"b{i}", names[rng.integers(len(names))], joint,
-                           float(rng.uniform(0.1, 1.0)), float(rng.uniform(1e-3, 2e-2)),
-                           tuple(rng.uniform(-0.1, 0.1, 2))))
+        joint = Joint(
+            kind,
+            tuple(rng.uniform(-0.2, 0.2, 2)),
+            float(rng.uniform(-math.pi, math.pi)),
+            None if kind == "fixed" else f"j{i}",
+        )
+        bodies.append(
+            Body(
+                f"b{i}",
+                names[rng.integers(len(names))],
+                joint,
+                float(rng.uniform(0.1, 1.0)),
+                float(rng.uniform(1e-3, 2e-2)),
+                tuple(rng.uniform(-0.1, 0.1, 2)),
+            )
+        )
         names.append(f"b{i}")
     points = (Point("ee", names[-1], (0.1, -0.05)), Point("p1", names[3], (-0.02, 0.07)))
     return Model(f"random-{seed}", Base("uav", 2.5, 0.15), tuple(bodies), points)
@@ -74,17 +85,24 @@ def _random_tree(seed: int, n_bodies: int = 8) -> Model:
 CASES = {f"{a}-{m}": (lambda a=a, m=m: uam(a, m)) for a, m in PRESETS}
 CASES["branchy"] = _branchy_tree
 CASES["random-3"] = lambda: _random_tree(3)
-CASES["random-11"] = lambda: _random_tree(11)   # has a slider on a fixed body
+CASES["random-11"] = lambda: _random_tree(11)  # has a slider on a fixed body
 
 
-@lru_cache(maxsize=None)
+@cache
 def engines(case: str):
     """(model, regularized model, Pinocchio model, its Data, MjModel, MjData, qpos indices)."""
     model = CASES[case]()
     pinm = to_pinocchio(model)
     mjm = mjcf.to_mujoco(model)
-    return (model, mjcf.regularized(model), pinm, pinm.model.createData(), mjm, mujoco.MjData(mjm),
-            mjcf.joint_qpos_indices(model, mjm))
+    return (
+        model,
+        mjcf.regularized(model),
+        pinm,
+        pinm.model.createData(),
+        mjm,
+        mujoco.MjData(mjm),
+        mjcf.joint_qpos_indices(model, mjm),
+    )
 
 
 def states(model: Model, seed: int):
@@ -92,9 +110,13 @@ def states(model: Model, seed: int):
     rng = np.random.default_rng(seed)
     kinds = [b.joint.type for b in model.moving_bodies]
     for _ in range(N_STATES):
-        q = np.concatenate([rng.uniform(-2, 2, 2), [rng.uniform(-math.pi, math.pi)],
-                            [rng.uniform(-0.3, 0.3) if k == "prismatic" else rng.uniform(-math.pi, math.pi)
-                             for k in kinds]])
+        q = np.concatenate(
+            [
+                rng.uniform(-2, 2, 2),
+                [rng.uniform(-math.pi, math.pi)],
+                [rng.uniform(-0.3, 0.3) if k == "prismatic" else rng.uniform(-math.pi, math.pi) for k in kinds],
+            ]
+        )
         yield q, rng.normal(size=q.size), rng.normal(size=q.size)
 
 
@@ -108,8 +130,9 @@ def assert_close(actual, expected, tol=TOL, what=""):
 
 def all_bodies(model: Model):
     """(name, mass kg, inertia kg·m², CoG in the body frame m) of every body, the UAV first."""
-    return [(model.base.name, model.base.mass, model.base.inertia, (0.0, 0.0))] + \
-        [(b.name, b.mass, b.inertia, b.com) for b in model.bodies]
+    return [(model.base.name, model.base.mass, model.base.inertia, (0.0, 0.0))] + [
+        (b.name, b.mass, b.inertia, b.com) for b in model.bodies
+    ]
 
 
 def angle_jacobian(model: Model, name: str) -> np.ndarray:
@@ -272,10 +295,10 @@ def test_positions_and_cog(case):
             assert_close(pind.oMf[pinm.point_frames[pt.name]].translation[:2], r, what=pt.name)
             assert_close(mjd.site_xpos[mjm.site(pt.name).id][:2], r, what=pt.name)
         cog = kinematics.system_cog(model, q)
-        assert_close(pin.centerOfMass(pinm.model, pind, to_pin(pinm, q)), [*cog, 0.0],
-                     what="pin system CoG")
-        assert_close(mjd.subtree_com[mjm.body(model.base.name).id][:2],
-                     kinematics.system_cog(reg, q), what="mj system CoG")
+        assert_close(pin.centerOfMass(pinm.model, pind, to_pin(pinm, q)), [*cog, 0.0], what="pin system CoG")
+        assert_close(
+            mjd.subtree_com[mjm.body(model.base.name).id][:2], kinematics.system_cog(reg, q), what="mj system CoG"
+        )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -284,8 +307,9 @@ def test_point_jacobians(case):
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     jacp, jacr = np.zeros((3, mjm.nv)), np.zeros((3, mjm.nv))
     # every named point and every body CoG
-    targets = [(pt.name, pt.body, pt.position) for pt in model.points] + \
-        [(f"CoG {name}", name, com) for name, _, _, com in all_bodies(model)]
+    targets = [(pt.name, pt.body, pt.position) for pt in model.points] + [
+        (f"CoG {name}", name, com) for name, _, _, com in all_bodies(model)
+    ]
     for q, _, _ in states(model, seed_of(case)):
         pin.computeJointJacobians(pinm.model, pind, to_pin(pinm, q))
         pin.updateFramePlacements(pinm.model, pind)
@@ -366,8 +390,9 @@ def test_momentum_matrix(case):
         # a body set (study §3.2): the arm side, and every subtree
         sets = [[b.name for b in model.bodies]] + [model.subtree(b.name) for b in model.bodies]
         for names in sets:
-            assert_close(kinematics.momentum_matrix(model, q, names),
-                         our_mass_matrix(model, q, names)[:3], what=f"H of {names}")
+            assert_close(
+                kinematics.momentum_matrix(model, q, names), our_mass_matrix(model, q, names)[:3], what=f"H of {names}"
+            )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -408,8 +433,9 @@ def test_inverse_dynamics(case):
         mujoco.mj_inverse(mjm, mjd)
         assert_close(our_rnea(reg, q, qd, qdd), mjd.qfrc_inverse[idx], what="mj_inverse")
         # Lagrange form: τ(q̈) − τ(0) = M q̈
-        assert_close(tau - our_rnea(model, q, qd, 0 * qdd), our_mass_matrix(model, q) @ qdd,
-                     what="RNEA linear in qdd with M")
+        assert_close(
+            tau - our_rnea(model, q, qd, 0 * qdd), our_mass_matrix(model, q) @ qdd, what="RNEA linear in qdd with M"
+        )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -421,8 +447,10 @@ def test_gravity_terms(case):
         tau = our_rnea(model, q, zero, zero)
         gpin = pin.computeGeneralizedGravity(pinm.model, pind, to_pin(pinm, q))[pinm.idx]
         assert_close(tau, gpin, what="pin gravity")
-        grav = sum(m * model.gravity * kinematics.point_jacobian(model, q, name, com)[1]
-                   for name, m, _, com in all_bodies(model))
+        grav = sum(
+            m * model.gravity * kinematics.point_jacobian(model, q, name, com)[1]
+            for name, m, _, com in all_bodies(model)
+        )
         assert_close(tau, grav, what="g Σ m J_y")
 
 
@@ -441,10 +469,12 @@ def test_external_forces(case):
         mj_set(mjm, mjd, idx, q, qd, qdd)
         mujoco.mj_inverse(mjm, mjd)
         jtf = np.zeros(mjm.nv)
-        mujoco.mj_applyFT(mjm, mjd, np.array([F[0], F[1], 0.0]), np.zeros(3),
-                          np.array([r[0], r[1], 0.0]), mjm.body(pt.body).id, jtf)
-        assert_close(our_rnea(reg, q, qd, qdd, forces=[(pt.body, r, F)]),
-                     (mjd.qfrc_inverse - jtf)[idx], what="mj_inverse − Jᵀ F")
+        mujoco.mj_applyFT(
+            mjm, mjd, np.array([F[0], F[1], 0.0]), np.zeros(3), np.array([r[0], r[1], 0.0]), mjm.body(pt.body).id, jtf
+        )
+        assert_close(
+            our_rnea(reg, q, qd, qdd, forces=[(pt.body, r, F)]), (mjd.qfrc_inverse - jtf)[idx], what="mj_inverse − Jᵀ F"
+        )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -471,10 +501,8 @@ def test_reactions(case):
             force = oMj.rotation @ f.linear
             arm = oMj.translation - np.array([q[0], q[1], 0.0])
             moment = (oMj.rotation @ f.angular + np.cross(arm, force))[2]
-            out = dynamics.inverse_dynamics(model, q, qd, qdd, forces=forces,
-                                            bodies=model.subtree(b.name))
-            assert_close(out["reaction"], -np.array([force[0], force[1], moment]),
-                         what=f"reaction {b.name}")
+            out = dynamics.inverse_dynamics(model, q, qd, qdd, forces=forces, bodies=model.subtree(b.name))
+            assert_close(out["reaction"], -np.array([force[0], force[1], moment]), what=f"reaction {b.name}")
         out = dynamics.inverse_dynamics(model, q, qd, qdd, forces=forces)
         m0, i0 = model.base.mass, model.base.inertia
         own = [m0 * qdd[0], m0 * (qdd[1] + model.gravity), i0 * qdd[2]]
@@ -491,15 +519,18 @@ def test_base_wrench_is_momentum_rate(case):
     model = engines(case)[0]
     h = 1e-5  # error O(h²) (truncation) + O(1e-16/h) (round-off)
     for q, qd, qdd in states(model, seed_of(case)):
-        def L(t):
+
+        def L(t, q=q, qd=qd, qdd=qdd):
             return kinematics.momentum(model, q + t * qd + 0.5 * t * t * qdd, qd + t * qdd)
+
         Ldot = (L(h) - L(-h)) / (2 * h)
         P = kinematics.momentum(model, q, qd)[:2]
         Mg = model.total_mass * model.gravity
         dx = kinematics.system_cog(model, q)[0] - q[0]
         expected = [Ldot[0], Ldot[1] + Mg, Ldot[2] + qd[0] * P[1] - qd[1] * P[0] + Mg * dx]
-        assert_close(dynamics.inverse_dynamics(model, q, qd, qdd)["base"], expected, FD_TOL,
-                     what="base vs momentum rate")
+        assert_close(
+            dynamics.inverse_dynamics(model, q, qd, qdd)["base"], expected, FD_TOL, what="base vs momentum rate"
+        )
 
 
 def test_regularization_changes_little():
@@ -511,7 +542,12 @@ def test_regularization_changes_little():
         expected = [b.name for b in model.moving_bodies if min(b.mass, b.inertia) < mjcf.MIN_VALUE]
         assert changed == expected, case
         for q, qd, qdd in states(model, seed_of(case)):
-            assert_close(our_rnea(reg, q, qd, qdd), our_rnea(model, q, qd, qdd), 10 * mjcf.MIN_VALUE,
-                         what=f"{case} regularized RNEA")
-            assert_close(our_mass_matrix(reg, q), our_mass_matrix(model, q), 10 * mjcf.MIN_VALUE,
-                         what=f"{case} regularized M")
+            assert_close(
+                our_rnea(reg, q, qd, qdd),
+                our_rnea(model, q, qd, qdd),
+                10 * mjcf.MIN_VALUE,
+                what=f"{case} regularized RNEA",
+            )
+            assert_close(
+                our_mass_matrix(reg, q), our_mass_matrix(model, q), 10 * mjcf.MIN_VALUE, what=f"{case} regularized M"
+            )

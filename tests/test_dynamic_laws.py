@@ -28,16 +28,23 @@ from study_runs import preset_run
 
 import aerobalance as ab
 from aerobalance import kinematics as kin
-from aerobalance.balancing import DynamicSlider, ReactionWheel
-from aerobalance.balancing import gravity_moment
+from aerobalance.balancing import DynamicSlider, ReactionWheel, gravity_moment
 from aerobalance.presets import preset_names
 from aerobalance.scenario import BodySets
 from aerobalance.trajectories import Hold, Trajectory, quintic
 
 ROUND_OFF = 1e-12
 DURATIONS = (19.0, 10.0)
-LAW_PRESETS = ("sliding-battery", "pendulum", "dual-arm-x", "dual-arm-xy", "reaction-wheel", "arm-on-slider",
-               "dynamic-sliding-battery")
+LAW_PRESETS = (
+    "sliding-battery",
+    "pendulum",
+    "dual-arm-x",
+    "dual-arm-xy",
+    "reaction-wheel",
+    "arm-on-slider",
+    "dynamic-sliding-battery",
+)
+
 
 def run(name, duration=10.0, dt=1e-3) -> ab.Result:
     """A preset's completed figure-eight run, once per (name, duration, Δt)."""
@@ -141,15 +148,16 @@ def test_every_law_is_exact_at_rest_from_its_first_step(name):
 
 @pytest.mark.parametrize("duration", DURATIONS)
 def test_study_sign_of_the_dynamic_battery_diverges(duration):
-    printed = ab.simulate(ab.preset("dynamic-sliding-battery", duration=duration,
-                                    laws=(DynamicSlider("qc", sign=-1.0),)))
+    printed = ab.simulate(
+        ab.preset("dynamic-sliding-battery", duration=duration, laws=(DynamicSlider("qc", sign=-1.0),))
+    )
     # ends (cause ee-error with the 5 mm default stop, crash without it) at 0.74 s (19 s) and
     # 0.63 s (10 s), rolled 4.4° with the battery 0.8 m out, far beyond its ±0.125 m slider
     assert printed.termination != "completed" and printed.t[-1] < 1.5
     assert np.abs(printed["qc"]).max() > 0.5 and printed.summary["max_abs_roll_deg"] > 1.0
     derived = run("dynamic-sliding-battery", duration)
-    assert derived.summary["max_abs_roll_deg"] < 0.01          # 4.4e-4, 1.5e-3 deg
-    assert np.abs(derived["qc"]).max() < 0.125                  # the slider's range
+    assert derived.summary["max_abs_roll_deg"] < 0.01  # 4.4e-4, 1.5e-3 deg
+    assert np.abs(derived["qc"]).max() < 0.125  # the slider's range
 
 
 @dataclass(frozen=True)

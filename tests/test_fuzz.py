@@ -10,13 +10,18 @@ from __future__ import annotations
 
 import os
 
+from fuzz.cases import classify, clean, cli_cases, scenario_cases
 from hypothesis import HealthCheck, Phase, given, settings
 
-from fuzz.cases import classify, clean, cli_cases, scenario_cases
-
 EXAMPLES = int(os.environ.get("AEROBALANCE_FUZZ_EXAMPLES", "150"))
-FUZZ = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=True,
-                phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
+FUZZ = settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    phases=[Phase.explicit, Phase.generate],
+    suppress_health_check=list(HealthCheck),
+)
 
 
 def _assert_clean(case, tmp_path_factory):

@@ -59,19 +59,19 @@ def _set_path(d, path, value):
 
 # (dotted path, value the issue found accepted or crashing)
 SILENT_OR_CRASHING = [
-    ("controller.altitude.kd", 1e300),         # ZeroDivisionError inside the compiled loop
-    ("controller.roll.kp", "40"),              # a string accepted for a gain
-    ("payload.stiffness", 0.0),                # ZeroDivisionError (pick preset below)
-    ("model.base.name", 42),                   # TypeError
-    ("duration", True),                        # ran 1 s
-    ("stops.ee_error", -0.01),                 # silently disabled the stop
-    ("solver.damping", math.nan),              # "completed"
+    ("controller.altitude.kd", 1e300),  # ZeroDivisionError inside the compiled loop
+    ("controller.roll.kp", "40"),  # a string accepted for a gain
+    ("payload.stiffness", 0.0),  # ZeroDivisionError (pick preset below)
+    ("model.base.name", 42),  # TypeError
+    ("duration", True),  # ran 1 s
+    ("stops.ee_error", -0.01),  # silently disabled the stop
+    ("solver.damping", math.nan),  # "completed"
     ("solver.nullspace_gain", "x"),
     ("tracking_gain", math.inf),
-    ("start.ee", [0.15, -0.3, 0.0]),           # a broadcasting error
-    ("dt", 10**400),                           # OverflowError
+    ("start.ee", [0.15, -0.3, 0.0]),  # a broadcasting error
+    ("dt", 10**400),  # OverflowError
     ("name", "x" * 500),
-    ("trajectory.type", ["x"]),                # TypeError (unhashable) in the registry look-up
+    ("trajectory.type", ["x"]),  # TypeError (unhashable) in the registry look-up
 ]
 
 
@@ -125,7 +125,7 @@ def test_a_law_on_a_massless_body_set_is_refused():
     for preset, law in (("initial-3r", "zero-reaction-torque"), ("sliding-battery", "static-slider")):
         s = ab.preset(preset)
         model = s.model
-        for b in ("link1", "link2", "link3")[:s.model.n_joints - (preset == "sliding-battery")]:
+        for b in ("link1", "link2", "link3")[: s.model.n_joints - (preset == "sliding-battery")]:
             model = model.with_body(b, mass=0.0, inertia=0.0)
         with pytest.raises(ModelError, match=f"^bodies\\.(zrt|cog): must be bodies of total mass > 0 for {law}"):
             s.replace(model=model, bodies=s.bodies)
@@ -133,9 +133,18 @@ def test_a_law_on_a_massless_body_set_is_refused():
 
 def test_every_scenario_field_and_plugin_parameter_is_in_the_schema():
     from aerobalance import scenario as sc
-    parts = {"": sc.Scenario, "controller.": sc.Controller, "controller.altitude.": sc.PID,
-             "controller.roll.": sc.PID, "solver.": sc.Solver, "start.": sc.Start, "stops.": sc.Stops,
-             "bodies.": sc.BodySets, "payload.": sc.Payload}
+
+    parts = {
+        "": sc.Scenario,
+        "controller.": sc.Controller,
+        "controller.altitude.": sc.PID,
+        "controller.roll.": sc.PID,
+        "solver.": sc.Solver,
+        "start.": sc.Start,
+        "stops.": sc.Stops,
+        "bodies.": sc.BodySets,
+        "payload.": sc.Payload,
+    }
     assert schema.fields_missing(parts) == []
 
 
@@ -160,12 +169,15 @@ def test_the_documented_rows_are_the_checked_fields():
 
 
 # --- files the CLI cannot read -------------------------------------------------------------------------
-@pytest.mark.parametrize("content, words", [
-    (b"dt = 0.001\n\xff\xfe\n", "UTF-8 text"),                      # an undecodable byte: the file named
-    (b"x = " + b"[" * 2000 + b"]" * 2000 + b"\n", "nested at most"),  # RecursionError before
-    (b"description = '" + b"x" * 2_000_000 + b"'\n", "at most 1024 kB"),
-    (b"= = [[\n", "valid TOML"),
-])
+@pytest.mark.parametrize(
+    "content, words",
+    [
+        (b"dt = 0.001\n\xff\xfe\n", "UTF-8 text"),  # an undecodable byte: the file named
+        (b"x = " + b"[" * 2000 + b"]" * 2000 + b"\n", "nested at most"),  # RecursionError before
+        (b"description = '" + b"x" * 2_000_000 + b"'\n", "at most 1024 kB"),
+        (b"= = [[\n", "valid TOML"),
+    ],
+)
 def test_unreadable_scenario_files_are_one_line(tmp_path, capsys, content, words):
     path = tmp_path / "bad.toml"
     path.write_bytes(content)
@@ -181,12 +193,15 @@ def test_a_folder_given_as_scenario_or_sweep_is_one_line(tmp_path, capsys):
     assert code == 2 and err.count("\n") == 1 and "not a folder" in err
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--duration", "0"], "argument --duration: must be > 0"),          # ran the default 19 s before
-    (["--duration", "nan"], "argument --duration: must be a finite number"),
-    (["--duration", "1e9"], "argument --duration: must be <= 1e+06 s"),  # 7.3 TiB asked before
-    (["--format", "xyz"], "format: must be one of csv, npz, parquet, mat"),  # failed after the run before
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--duration", "0"], "argument --duration: must be > 0"),  # ran the default 19 s before
+        (["--duration", "nan"], "argument --duration: must be a finite number"),
+        (["--duration", "1e9"], "argument --duration: must be <= 1e+06 s"),  # 7.3 TiB asked before
+        (["--format", "xyz"], "format: must be one of csv, npz, parquet, mat"),  # failed after the run before
+    ],
+)
 def test_bad_flags_are_one_line_before_anything_runs(tmp_path, capsys, argv, words):
     path = _scenario_file(tmp_path)
     code, err = _run(["run", str(path), "--out", str(tmp_path / "o"), "--no-plots", *argv], capsys)
@@ -208,6 +223,7 @@ def test_out_at_a_file_or_under_one_is_one_line(tmp_path, capsys):
 
 def test_an_unexpected_error_is_one_line_naming_the_traceback_file(tmp_path, capsys, monkeypatch):
     import importlib
+
     simulate = importlib.import_module("aerobalance.simulate")  # the module (the package exports the function)
 
     def broken(scenario):
@@ -269,8 +285,18 @@ def test_a_failure_inside_the_staged_folder_leaves_the_earlier_run(tmp_path):
 def test_sigkill_leaves_no_file_that_looks_complete(tmp_path):
     """Kill a run while it writes: --out holds nothing or the whole run, never a part of it."""
     out = tmp_path / "o"
-    cmd = [sys.executable, "-m", "aerobalance.cli", "run", "initial-2r", "--out", str(out), "--no-plots",
-           "--format", "csv,npz"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "aerobalance.cli",
+        "run",
+        "initial-2r",
+        "--out",
+        str(out),
+        "--no-plots",
+        "--format",
+        "csv,npz",
+    ]
     env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     deadline = time.monotonic() + 120
@@ -292,10 +318,16 @@ def test_summary_json_is_strict_json_with_null_for_non_finite_values():
     assert d["non_finite"] == ["max_abs_roll", "joint_range.q1[1]"]
 
 
-@pytest.mark.parametrize("name, folder", [
-    ("../../x", "out/x"), ("/etc/cron.d/x", "out/etc/cron.d/x"), ("pick/initial-2r", "out/pick/initial-2r"),
-    ("a b:c", "out/a_b_c"), ("..", "out/unnamed"),
-])
+@pytest.mark.parametrize(
+    "name, folder",
+    [
+        ("../../x", "out/x"),
+        ("/etc/cron.d/x", "out/etc/cron.d/x"),
+        ("pick/initial-2r", "out/pick/initial-2r"),
+        ("a b:c", "out/a_b_c"),
+        ("..", "out/unnamed"),
+    ],
+)
 def test_folders_derived_from_a_name_stay_under_out(name, folder):
     assert default_folder(name) == Path(folder)
 
@@ -311,8 +343,9 @@ def test_a_run_named_to_escape_writes_under_out(tmp_path, monkeypatch):
 # --- sweeps -----------------------------------------------------------------------------------------------
 def _sweep_spec(tmp_path, base: str) -> Path:
     path = tmp_path / "spec.toml"
-    path.write_text(f'base = "{base}"\nduration = 0.05\n[[parameters]]\npath = "controller.roll.kp"\n'
-                    'values = [40.0, 41.0]\n')
+    path.write_text(
+        f'base = "{base}"\nduration = 0.05\n[[parameters]]\npath = "controller.roll.kp"\nvalues = [40.0, 41.0]\n'
+    )
     return path
 
 
@@ -321,12 +354,14 @@ def test_a_sweep_base_must_be_a_preset_or_scenario_file(tmp_path, base):
     (tmp_path / "sub").mkdir()
     (tmp_path / "notes.txt").write_text("x")
     from aerobalance.sweep import load_spec
+
     with pytest.raises(ModelError, match=r"^base: must be a preset .* or a scenario \.toml file"):
         load_spec(_sweep_spec(tmp_path, base))
 
 
 def test_a_sweep_base_resolves_relative_to_the_spec(tmp_path, monkeypatch):
     from aerobalance.sweep import load_spec
+
     (tmp_path / "specs").mkdir()
     _scenario_file(tmp_path / "specs")
     monkeypatch.chdir(tmp_path)  # elsewhere than the spec
@@ -335,13 +370,16 @@ def test_a_sweep_base_resolves_relative_to_the_spec(tmp_path, monkeypatch):
 
 def test_a_second_sweep_into_a_locked_folder_names_the_holder(tmp_path):
     out = tmp_path / "sweep"
-    code = ("import sys, time; from aerobalance.outputs import FolderLock; "
-            "lock = FolderLock(sys.argv[1]); print('held', flush=True); time.sleep(60)")
+    code = (
+        "import sys, time; from aerobalance.outputs import FolderLock; "
+        "lock = FolderLock(sys.argv[1]); print('held', flush=True); time.sleep(60)"
+    )
     env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
     holder = subprocess.Popen([sys.executable, "-c", code, str(out)], stdout=subprocess.PIPE, env=env, text=True)
     try:
         assert holder.stdout.readline().strip() == "held"
         from aerobalance.sweep import load_spec, run_sweep
+
         with pytest.raises(ModelError) as exc:
             run_sweep(load_spec(_sweep_spec(tmp_path, "initial-2r")), out, workers=1, progress=False, plots=False)
         msg = str(exc.value)
@@ -356,6 +394,7 @@ def test_a_second_sweep_into_a_locked_folder_names_the_holder(tmp_path):
 
 def test_the_sweep_record_is_strict_json_lines(tmp_path):
     from aerobalance.sweep import Record
+
     Record(tmp_path).append([{"run_id": "a", "metrics": {"max_abs_roll_deg": math.nan, "termination": "non-finite"}}])
     line = (tmp_path / "runs.jsonl").read_text().splitlines()[0]
     assert "NaN" not in line and json.loads(line)["metrics"]["max_abs_roll_deg"] is None

@@ -28,8 +28,13 @@ print(json.dumps({"code": code, "heavy": [m for m in HEAVY if m in sys.modules]}
 
 
 def _heavy_imports(*argv) -> list[str]:
-    done = subprocess.run([sys.executable, "-c", f"HEAVY = {HEAVY!r}\n{PROBE}", *argv], capture_output=True,
-                          text=True, timeout=600, check=True)
+    done = subprocess.run(
+        [sys.executable, "-c", f"HEAVY = {HEAVY!r}\n{PROBE}", *argv],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=True,
+    )
     report = json.loads(done.stdout.strip().splitlines()[-1])
     assert report["code"] == 0, done.stderr
     return report["heavy"]
@@ -50,7 +55,10 @@ def test_run_without_plots_imports_nothing_it_does_not_use(tmp_path):
     assert [m for m in _run_no_plots(tmp_path) if m != "scipy.optimize"] == []
 
 
-@pytest.mark.xfail(strict=True, reason="solve_start solves with scipy.optimize.least_squares (importing "
-                   "scipy.optimize costs ≈ 0.3 s after numba); drop this mark when the start solve does without")
+@pytest.mark.xfail(
+    strict=True,
+    reason="solve_start solves with scipy.optimize.least_squares (importing "
+    "scipy.optimize costs ≈ 0.3 s after numba); drop this mark when the start solve does without",
+)
 def test_run_without_plots_does_not_import_scipy_optimize(tmp_path):
     assert "scipy.optimize" not in _run_no_plots(tmp_path)

@@ -72,14 +72,17 @@ def test_picking_path_is_c2_rest_to_rest_and_lifts_by_the_spring_stretch():
     assert trajectory_from_dict(tr.to_dict()) == tr
 
 
-@pytest.mark.parametrize("changes, field", [
-    (dict(lift_time=8.0), "trajectory.lift_time"),
-    (dict(lift_time=20.5), "trajectory.lift_time"),
-    (dict(approach=(0.06, 0.01)), "trajectory.approach"),
-    (dict(lift_rise=0.05), "trajectory.lift_rise"),
-    (dict(retreat=0.2), "trajectory.lift_time"),  # the fast quintic would overshoot and reverse
-    (dict(total_time=-1.0), "trajectory.total_time"),
-])
+@pytest.mark.parametrize(
+    "changes, field",
+    [
+        (dict(lift_time=8.0), "trajectory.lift_time"),
+        (dict(lift_time=20.5), "trajectory.lift_time"),
+        (dict(approach=(0.06, 0.01)), "trajectory.approach"),
+        (dict(lift_rise=0.05), "trajectory.lift_rise"),
+        (dict(retreat=0.2), "trajectory.lift_time"),  # the fast quintic would overshoot and reverse
+        (dict(total_time=-1.0), "trajectory.total_time"),
+    ],
+)
 def test_bad_picking_parameters_name_the_field(changes, field):
     with pytest.raises(ModelError, match=field.replace(".", r"\.")):
         Picking(**changes)
@@ -95,8 +98,9 @@ def test_every_pick_preset_is_its_base_with_the_picking_task():
         assert s.payload.grasp_time == s.trajectory.grasp_time
         assert s.model == base.model and s.solver == base.solver
         # the same laws, static batteries switched to balance the held load as well
-        assert s.laws == tuple(dataclasses.replace(law, payload=True) if isinstance(law, StaticSlider) else law
-                               for law in base.laws)
+        assert s.laws == tuple(
+            dataclasses.replace(law, payload=True) if isinstance(law, StaticSlider) else law for law in base.laws
+        )
         assert s.run_duration == 20.0
     with pytest.raises(ModelError, match="config"):
         run_picks(["no-such-config"])
@@ -139,8 +143,10 @@ def test_payload_force_is_weight_minus_inertia_plus_contact(picks):
     q, qd = r.q(), r.qd()
     grasp = int(round(r.scenario.payload.grasp_time / dt))
     steps = np.arange(grasp + 2, len(r.t), 37)
-    v = {k: kin.point_jacobian(model, q[k], point.body, point.position) @ qd[k]
-         for k in sorted(set(steps - 1) | set(steps - 2))}
+    v = {
+        k: kin.point_jacobian(model, q[k], point.body, point.position) @ qd[k]
+        for k in sorted(set(steps - 1) | set(steps - 2))
+    }
     acc_des = Picking().sample(r.t)[2]
     for k in steps:
         a = (v[k - 1] - v[k - 2]) / dt
@@ -177,10 +183,12 @@ def test_zero_torque_target_takes_the_payload_moment_only_with_its_gravity_term(
         tau = weight + payload if gravity else 0.0
         residual.append(change - dt * (tau - v_x_p))
         swapped.append(change - dt * ((weight if gravity else payload) - v_x_p))
-    print(f"\n{name}: per-step residual {np.abs(residual).max():.2g}, with the payload term swapped "
-          f"{np.abs(swapped).max():.2g} kg·m²/s")
+    print(
+        f"\n{name}: per-step residual {np.abs(residual).max():.2g}, with the payload term swapped "
+        f"{np.abs(swapped).max():.2g} kg·m²/s"
+    )
     assert np.abs(residual).max() < 1e-12  # the exact row: round-off
-    assert np.abs(swapped).max() > 1e-4    # Δt × the payload's moment (up to ~1 N·m)
+    assert np.abs(swapped).max() > 1e-4  # Δt × the payload's moment (up to ~1 N·m)
 
 
 # --- momentum bookkeeping (study eqs 2.2.10–2.2.14) ---------------------------------------------------------------
@@ -193,14 +201,23 @@ def _momentum_residual(r, payload=True):
     mass = model.total_mass
     q = r.q()[:-1]
     xg = np.array([kin.system_cog(model, qk)[0] for qk in q])
-    c = {k: r[k][:-1] for k in ("U1", "U2", "roll", "x", "y", "vx", "vy", "ee_x", "ee_y", "Px", "Py",
-                                "payload_fx", "payload_fy")}
+    c = {
+        k: r[k][:-1]
+        for k in ("U1", "U2", "roll", "x", "y", "vx", "vy", "ee_x", "ee_y", "Px", "Py", "payload_fx", "payload_fy")
+    }
     fx, fy = (c["payload_fx"], c["payload_fy"]) if payload else (0.0 * c["U1"], 0.0 * c["U1"])
-    rates = np.stack([
-        -c["U1"] * np.sin(c["roll"]) + fx,
-        c["U1"] * np.cos(c["roll"]) - mass * g + fy,
-        c["U2"] - mass * g * (xg - c["x"]) + (c["ee_x"] - c["x"]) * fy - (c["ee_y"] - c["y"]) * fx
-        - (c["vx"] * c["Py"] - c["vy"] * c["Px"])], axis=1)
+    rates = np.stack(
+        [
+            -c["U1"] * np.sin(c["roll"]) + fx,
+            c["U1"] * np.cos(c["roll"]) - mass * g + fy,
+            c["U2"]
+            - mass * g * (xg - c["x"])
+            + (c["ee_x"] - c["x"]) * fy
+            - (c["ee_y"] - c["y"]) * fx
+            - (c["vx"] * c["Py"] - c["vy"] * c["Px"]),
+        ],
+        axis=1,
+    )
     change = np.array([r[k][-1] - r[k][0] for k in ("Px", "Py", "K")])
     return change - dt * rates.sum(0)
 
@@ -250,8 +267,15 @@ def test_zero_torque_arms_on_the_slider_pick_at_round_off(picks, config):
 def test_cli_pick_writes_table_and_figures(tmp_path, capsys):
     out = tmp_path / "pick"
     assert cli.main(["pick", "arm-on-slider", "pick/initial-2r", "--out", str(out), "--no-run-figures"]) == 0
-    for f in ("pick.csv", "pick.md", "pick_forces.png", "pick_roll.png", "pick_trajectory.png",
-              "arm-on-slider/summary.json", "initial-2r/timeseries.csv"):
+    for f in (
+        "pick.csv",
+        "pick.md",
+        "pick_forces.png",
+        "pick_roll.png",
+        "pick_trajectory.png",
+        "arm-on-slider/summary.json",
+        "initial-2r/timeseries.csv",
+    ):
         assert (out / f).exists(), f
     table = (out / "pick.md").read_text()
     assert "| arm-on-slider | completed | 14.95 |" in table

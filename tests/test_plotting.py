@@ -55,6 +55,7 @@ def test_figure_set_writes_every_expected_png(tmp_path, name):
 
 def test_figure_set_without_folder_returns_the_figures():
     import matplotlib.pyplot as plt
+
     figs = figure_set(simulate(short("sliding-battery")))
     assert set(figs) == BASE
     uam = figs["uam.png"].axes[0]
@@ -108,9 +109,11 @@ def test_rs_study_changes_only_the_battery_height():
     """At the preset's own r_s = −0.03 m the study's row is the preset's run, bit for bit."""
     from aerobalance.compare import metrics
     from aerobalance.studies import RS_PATH, rs_spec
+
     moved = rs_spec(duration=10).scenario({RS_PATH: -0.06})
     assert moved.model == preset("sliding-battery").model.with_body(
-        "battery", joint=dataclasses.replace(preset("sliding-battery").model.body("battery").joint, origin=(0.0, -0.06)))
+        "battery", joint=dataclasses.replace(preset("sliding-battery").model.body("battery").joint, origin=(0.0, -0.06))
+    )
     (row,) = rs_study(values=(-0.03,), duration=10)
     plain = metrics(simulate(preset("sliding-battery", duration=10)))
     for key in ("max_roll_deg", "max_dx_mm", "max_dy_mm", "ee_max_error_mm", "mechanism_max_speed"):
@@ -131,8 +134,11 @@ def test_r4_roll_falls_monotonically_as_rs_decreases(duration):
 
 
 @settings(max_examples=50, deadline=None)
-@given(st.integers(1, 60_000).flatmap(lambda n: st.tuples(
-    st.just(n), st.integers(0, 2**32 - 1), st.sampled_from([1, 7, 100, 1000]))))
+@given(
+    st.integers(1, 60_000).flatmap(
+        lambda n: st.tuples(st.just(n), st.integers(0, 2**32 - 1), st.sampled_from([1, 7, 100, 1000]))
+    )
+)
 def test_decimated_keeps_every_buckets_extremes_and_nothing_else(case):
     """Each bucket of samples keeps its minimum and maximum (the pixels a line covers in a
     pixel column), every kept point is an original sample in time order, and a series too
@@ -151,7 +157,7 @@ def test_decimated_keeps_every_buckets_extremes_and_nothing_else(case):
     k = n // buckets
     for b in range(buckets):
         kept = yd[(idx >= b * k) & (idx < (b + 1) * k)]
-        chunk = y[b * k:(b + 1) * k]
+        chunk = y[b * k : (b + 1) * k]
         assert kept.max() == chunk.max() and kept.min() == chunk.min()
     assert len(yd) <= 2 * buckets + (n - buckets * k) + 2  # the tail past the last whole bucket stays
     assert idx[0] == 0 and idx[-1] == n - 1

@@ -5,12 +5,12 @@ import sys
 
 import numpy as np
 import pytest
+from plugins import MODULE
 
 import aerobalance as ab
 from aerobalance.balancing import BalancingLaw, register_law, registry
 from aerobalance.model import ModelError
 from aerobalance.simulate import compile_scenario
-from plugins import MODULE
 
 
 def plugin():

@@ -57,8 +57,10 @@ def test_every_data_file_is_shipped():
 
 def test_presets_need_no_import_side_effect():
     """The picking presets exist before aerobalance.payload is imported (nothing registers them)."""
-    code = ("import sys; from aerobalance.presets import preset_names; "
-            "print(len(preset_names()), 'aerobalance.payload' in sys.modules)")
+    code = (
+        "import sys; from aerobalance.presets import preset_names; "
+        "print(len(preset_names()), 'aerobalance.payload' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == [str(len(preset_names())), "False"]
 
@@ -67,8 +69,9 @@ def test_a_pick_preset_is_its_configuration_with_the_picking_overlay():
     section, description = preset_info("pick/arm-on-slider")
     base_section, base_description = preset_info("arm-on-slider")
     assert section == "5"
-    assert description == (f"load picking (0.5 kg, grasp at 8.5 s, 20 s) with arm-on-slider "
-                           f"(§{base_section}): {base_description}")
+    assert description == (
+        f"load picking (0.5 kg, grasp at 8.5 s, 20 s) with arm-on-slider (§{base_section}): {base_description}"
+    )
 
 
 def test_every_catalogue_model_loads_and_an_unknown_one_is_named():

@@ -48,8 +48,13 @@ def test_r32_null_space_reduces_the_max_uav_displacement():
         ns = run("initial-3r-nullspace", d).summary["max_abs_dx"]
         off = run("initial-3r-nullspace", d, "k0=0", solver=Solver("weighted-min-norm")).summary["max_abs_dx"]
         ratios.append(record("R32", d, "max |dx| null space / k0 = 0", ns / off, "0.44 (avg)"))
-    record("R32", 19, "max |dx| null space / initial-3r", run("initial-3r-nullspace", 19.0).summary["max_abs_dx"]
-           / run("initial-3r", 19.0).summary["max_abs_dx"], "< 1")
+    record(
+        "R32",
+        19,
+        "max |dx| null space / initial-3r",
+        run("initial-3r-nullspace", 19.0).summary["max_abs_dx"] / run("initial-3r", 19.0).summary["max_abs_dx"],
+        "< 1",
+    )
     assert max(ratios) < 0.9
     assert 0.1 < 1 - np.mean(ratios) < 0.3
 

@@ -91,18 +91,35 @@ def test_every_figure_loads_in_headless_chromium(report):
     parser = _Collect()
     parser.feed((report / "index.html").read_text())
     probe = report / "probe.html"
-    probe.write_text("<html><body><script>"
-                     f"const srcs = {json.dumps(parser.images)}; let left = srcs.length; const bad = [];"
-                     "for (const s of srcs) { const i = new Image();"
-                     " i.onload = () => { if (!i.naturalWidth) bad.push(s); if (--left == 0) done(); };"
-                     " i.onerror = () => { bad.push(s); if (--left == 0) done(); }; i.src = s; }"
-                     "function done() { document.body.setAttribute('data-result', JSON.stringify(bad)); }"
-                     "</script></body></html>")
-    out = subprocess.run([_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                          "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                          "--disable-sync", f"--user-data-dir={report / 'chromium-profile'}",
-                          "--virtual-time-budget=20000", "--dump-dom", probe.as_uri()],
-                         capture_output=True, text=True, timeout=120)
+    probe.write_text(
+        "<html><body><script>"
+        f"const srcs = {json.dumps(parser.images)}; let left = srcs.length; const bad = [];"
+        "for (const s of srcs) { const i = new Image();"
+        " i.onload = () => { if (!i.naturalWidth) bad.push(s); if (--left == 0) done(); };"
+        " i.onerror = () => { bad.push(s); if (--left == 0) done(); }; i.src = s; }"
+        "function done() { document.body.setAttribute('data-result', JSON.stringify(bad)); }"
+        "</script></body></html>"
+    )
+    out = subprocess.run(
+        [
+            _chromium(),
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={report / 'chromium-profile'}",
+            "--virtual-time-budget=20000",
+            "--dump-dom",
+            probe.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     found = re.search(r"data-result=\"([^\"]*)\"", out.stdout)
     assert found, out.stdout[-2000:] + out.stderr[-2000:]
     assert json.loads(found.group(1).replace("&quot;", '"')) == []

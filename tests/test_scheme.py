@@ -42,6 +42,7 @@ def test_schemes_agree_to_first_order(name):
         s = ab.preset(name, duration=10).replace(dt=dt)
         e, y = ab.simulate(s), ab.simulate(s.replace(scheme="symplectic"))
         return np.abs(e["roll"] - y["roll"]).max() / np.abs(e["roll"]).max()
+
     g1, g2 = gap(1e-3), gap(5e-4)
     print(f"{name}: relative roll gap {g1:.3g} at 1 ms, {g2:.3g} at 0.5 ms")
     assert g1 < 0.1  # the dynamic battery's tiny residual roll is itself O(Δt) (docs/design.md, small residuals)

@@ -29,9 +29,19 @@ def solve(A, b, kind, damping=0.0, w=None, q0=None):
     k = max(m, n)
     winv = 1.0 / (np.ones(n) if w is None else np.asarray(w, float))
     qd = np.zeros(n)
-    cond = solve_stack_k(np.ascontiguousarray(A), np.asarray(b, float), kind, damping, winv,
-                         np.zeros(n) if q0 is None else np.asarray(q0, float), qd,
-                         np.zeros((k, k)), np.zeros((k, k)), np.zeros((k, k)), np.zeros(k))
+    cond = solve_stack_k(
+        np.ascontiguousarray(A),
+        np.asarray(b, float),
+        kind,
+        damping,
+        winv,
+        np.zeros(n) if q0 is None else np.asarray(q0, float),
+        qd,
+        np.zeros((k, k)),
+        np.zeros((k, k)),
+        np.zeros((k, k)),
+        np.zeros(k),
+    )
     return qd, cond
 
 
@@ -150,9 +160,9 @@ def test_the_old_initial_3r_no_longer_completes_with_garbage(duration):
     never reached the old 1e6 limit. With the 1e4 default it ends `singular` before the EE
     error reaches 1 mm (measured: 19 s at 3.31 s, 10 s at 1.73 s)."""
     from aerobalance.balancing import ZeroReactionTorque
+
     square = ab.preset("initial-3r-dls").start.guess
-    r = ab.simulate(ab.preset("initial-3r", duration=duration, laws=(ZeroReactionTorque(),),
-                              start=Start(guess=square)))
+    r = ab.simulate(ab.preset("initial-3r", duration=duration, laws=(ZeroReactionTorque(),), start=Start(guess=square)))
     assert r.termination == "singular"
     assert r.summary["condition_at_stop"] > 1e4
     assert r.summary["ee_max_error"] < 1e-3
@@ -168,9 +178,12 @@ def test_null_space_secondary_velocity_is_the_momentum_constrained_cog_gradient(
     central differences of e along momentum-conserving motions (L = 0: v_b = −H_b⁻¹H_m q̇).
     At step 0 of a held end-effector L = 0 and b = 0, so the logged q̇ is exactly (I − A⁺A) q̇₀."""
     k0 = 300.0
-    sc = ab.preset("initial-3r-nullspace", trajectory=Hold(0.01),
-                   start=Start(guess=(("q1", 0.3), ("q2", 0.8)), fixed=(("q3", 0.5),)),
-                   solver=Solver("weighted-min-norm", nullspace_gain=k0))
+    sc = ab.preset(
+        "initial-3r-nullspace",
+        trajectory=Hold(0.01),
+        start=Start(guess=(("q1", 0.3), ("q2", 0.8)), fixed=(("q3", 0.5),)),
+        solver=Solver("weighted-min-norm", nullspace_gain=k0),
+    )
     r = ab.simulate(sc)
     model, q = sc.model, r.q0
     arm = sc.bodies.cog
@@ -197,11 +210,13 @@ def test_null_space_objective_keeps_the_rows_and_lowers_the_cog_offset():
     """Through a run: with k₀ = 300 the EE rows are tracked as well as without (< 0.2 mm) and the
     arm CoG's RMS horizontal offset from the UAV falls (measured 19 s: 14.3 → 12.4 mm; the peak
     barely moves, 36.7 → 35.8 mm, because near x_ee = 0.25 m no configuration puts it under r_B)."""
+
     def rms_offset(k0):
         r = ab.simulate(ab.preset("initial-3r-nullspace", solver=Solver("weighted-min-norm", nullspace_gain=k0)))
         assert r.termination == "completed" and r.summary["ee_max_error"] < 2e-4
         e = np.array([_cog_error(r.model, q, r.scenario.bodies.cog) for q in r.q()[::50]])
         return np.sqrt(np.mean(e**2))
+
     without, with_ns = rms_offset(0.0), rms_offset(300.0)
     print(f"RMS x_G,arm − x_B: {without * 1e3:.1f} mm without, {with_ns * 1e3:.1f} mm with k0 = 300")
     assert with_ns < 0.9 * without

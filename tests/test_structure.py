@@ -12,17 +12,19 @@ MAX_COMPILED_LINES = 120
 
 
 def test_the_law_dispatch_is_generated_from_the_table():
-    assert DISPATCH_FILE.read_text() == dispatch_source(), \
+    assert DISPATCH_FILE.read_text() == dispatch_source(), (
         "balancing/dispatch.py is stale: run python -m aerobalance.balancing.registry"
+    )
 
 
 def compiled_functions():
     for path in sorted(SRC.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef) and any(
-                    getattr(dec, "id", getattr(dec, "attr", "")) in ("jitted", "no_alloc", "stage", "no_wrapper", "law_hook",
-                                                                      "law_hook_after")
-                    for dec in node.decorator_list):
+                getattr(dec, "id", getattr(dec, "attr", ""))
+                in ("jitted", "no_alloc", "stage", "no_wrapper", "law_hook", "law_hook_after")
+                for dec in node.decorator_list
+            ):
                 yield path.relative_to(SRC), node
 
 

@@ -15,8 +15,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pytest
 import pyarrow.parquet as pq
+import pytest
 
 import aerobalance as ab
 from aerobalance import cli, sweep
@@ -48,9 +48,13 @@ def _run_lines(folder: Path) -> list[dict]:
 
 # --- expansion -------------------------------------------------------------------------------------
 
+
 def test_grid_is_the_cartesian_product_first_parameter_slowest(tmp_path):
-    spec = _load(tmp_path, f'[[parameters]]\npath = "{MASS}"\nvalues = [1.0, 2.0, 3.0]\n'
-                           f'[[parameters]]\npath = "{KP}"\nvalues = [30, 40]\n')
+    spec = _load(
+        tmp_path,
+        f'[[parameters]]\npath = "{MASS}"\nvalues = [1.0, 2.0, 3.0]\n'
+        f'[[parameters]]\npath = "{KP}"\nvalues = [30, 40]\n',
+    )
     got = [(r.values[MASS], r.values[KP]) for r in spec.runs()]
     assert got == [(1.0, 30.0), (1.0, 40.0), (2.0, 30.0), (2.0, 40.0), (3.0, 30.0), (3.0, 40.0)]
     assert [r.index for r in spec.runs()] == list(range(6))
@@ -65,8 +69,11 @@ def test_zip_pairs_values_and_needs_equal_lengths(tmp_path):
 
 
 def test_range_is_linspace_and_random_is_seeded_uniform(tmp_path):
-    spec = _load(tmp_path, f'[[parameters]]\npath = "{RS}"\nrange = {{start = 0.06, stop = -0.06, num = 7}}\n'
-                           f'[[parameters]]\npath = "{MASS}"\nrandom = {{low = 1.0, high = 3.0, n = 5, seed = 7}}\n')
+    spec = _load(
+        tmp_path,
+        f'[[parameters]]\npath = "{RS}"\nrange = {{start = 0.06, stop = -0.06, num = 7}}\n'
+        f'[[parameters]]\npath = "{MASS}"\nrandom = {{low = 1.0, high = 3.0, n = 5, seed = 7}}\n',
+    )
     rs, mass = spec.parameters
     assert rs.values == tuple(np.linspace(0.06, -0.06, 7)) and rs.values[0] == 0.06 and rs.values[-1] == -0.06
     assert mass.values == tuple(np.random.default_rng(7).uniform(1.0, 3.0, 5))
@@ -95,31 +102,56 @@ def test_parameters_are_applied_to_the_scenario_and_validated(tmp_path):
 
 # --- bad specs: one line naming the field ----------------------------------------------------------
 
-@pytest.mark.parametrize("body, field, words", [
-    ('[[parameters]]\npath = "model.bodies.batery.mass"\nvalues = [1.0]\n', "parameters[0].path",
-     ["batery", "nearest: battery"]),
-    ('[[parameters]]\npath = "controller.rol.kp"\nvalues = [1.0]\n', "parameters[0].path", ["nearest: roll"]),
-    (f'[[parameters]]\npath = "{RS[:-3]}[2]"\nvalues = [1.0]\n', "parameters[0].path", ["2 items"]),
-    (f'[[parameters]]\npath = "{MASS}"\nrange = {{start = 1, stop = 2, num = 0}}\n',
-     "parameters[0].range.num", ["empty"]),
-    (f'[[parameters]]\npath = "{MASS}"\nrange = {{start = 1, stop = 2, num = -3}}\n',
-     "parameters[0].range.num", [">= 1"]),
-    (f'[[parameters]]\npath = "{MASS}"\nrange = {{start = 1, stop = 2}}\n', "parameters[0].range.num", []),
-    (f'[[parameters]]\npath = "{MASS}"\nvalues = []\n', "parameters[0].values", ["non-empty"]),
-    (f'[[parameters]]\npath = "{MASS}"\nvalues = [1.0, "heavy"]\n', "parameters[0].values[1]", ["a number"]),
-    ('[[parameters]]\npath = "solver.method"\nrange = {start = 1, stop = 2, num = 3}\n',
-     "parameters[0].range", ["a string"]),
-    (f'[[parameters]]\npath = "{MASS}"\nrandom = {{low = 2, high = 1, n = 3, seed = 0}}\n',
-     "parameters[0].random", ["low < high"]),
-    (f'[[parameters]]\npath = "{MASS}"\nvalues = [1.0]\nrange = {{start = 1, stop = 2, num = 2}}\n',
-     "parameters[0]", ["exactly one"]),
-    ('[[parameters]]\npath = "model.bodies"\nvalues = [1.0]\n', "parameters[0].path", ["not a table"]),
-    (f'metrics = ["max_rol_deg"]\n[[parameters]]\npath = "{MASS}"\nvalues = [1.0]\n', "metrics[0]",
-     ["nearest: max_abs_roll_deg"]),
-    (f'mode = "star"\n[[parameters]]\npath = "{MASS}"\nvalues = [1.0]\n', "mode", ["grid"]),
-    ('parameter = 1\n', "sweep.parameter", []),
-    ('', "parameters", ["[[parameters]]"]),
-])
+
+@pytest.mark.parametrize(
+    "body, field, words",
+    [
+        (
+            '[[parameters]]\npath = "model.bodies.batery.mass"\nvalues = [1.0]\n',
+            "parameters[0].path",
+            ["batery", "nearest: battery"],
+        ),
+        ('[[parameters]]\npath = "controller.rol.kp"\nvalues = [1.0]\n', "parameters[0].path", ["nearest: roll"]),
+        (f'[[parameters]]\npath = "{RS[:-3]}[2]"\nvalues = [1.0]\n', "parameters[0].path", ["2 items"]),
+        (
+            f'[[parameters]]\npath = "{MASS}"\nrange = {{start = 1, stop = 2, num = 0}}\n',
+            "parameters[0].range.num",
+            ["empty"],
+        ),
+        (
+            f'[[parameters]]\npath = "{MASS}"\nrange = {{start = 1, stop = 2, num = -3}}\n',
+            "parameters[0].range.num",
+            [">= 1"],
+        ),
+        (f'[[parameters]]\npath = "{MASS}"\nrange = {{start = 1, stop = 2}}\n', "parameters[0].range.num", []),
+        (f'[[parameters]]\npath = "{MASS}"\nvalues = []\n', "parameters[0].values", ["non-empty"]),
+        (f'[[parameters]]\npath = "{MASS}"\nvalues = [1.0, "heavy"]\n', "parameters[0].values[1]", ["a number"]),
+        (
+            '[[parameters]]\npath = "solver.method"\nrange = {start = 1, stop = 2, num = 3}\n',
+            "parameters[0].range",
+            ["a string"],
+        ),
+        (
+            f'[[parameters]]\npath = "{MASS}"\nrandom = {{low = 2, high = 1, n = 3, seed = 0}}\n',
+            "parameters[0].random",
+            ["low < high"],
+        ),
+        (
+            f'[[parameters]]\npath = "{MASS}"\nvalues = [1.0]\nrange = {{start = 1, stop = 2, num = 2}}\n',
+            "parameters[0]",
+            ["exactly one"],
+        ),
+        ('[[parameters]]\npath = "model.bodies"\nvalues = [1.0]\n', "parameters[0].path", ["not a table"]),
+        (
+            f'metrics = ["max_rol_deg"]\n[[parameters]]\npath = "{MASS}"\nvalues = [1.0]\n',
+            "metrics[0]",
+            ["nearest: max_abs_roll_deg"],
+        ),
+        (f'mode = "star"\n[[parameters]]\npath = "{MASS}"\nvalues = [1.0]\n', "mode", ["grid"]),
+        ("parameter = 1\n", "sweep.parameter", []),
+        ("", "parameters", ["[[parameters]]"]),
+    ],
+)
 def test_bad_specs_give_one_line_naming_the_field(tmp_path, body, field, words):
     with pytest.raises(ModelError) as err:
         _load(tmp_path, body)
@@ -144,6 +176,7 @@ def test_bad_base_and_the_cli_line(tmp_path, capsys):
 
 # --- the batch kernel and the per-run path --------------------------------------------------------
 
+
 def test_batch_kernel_matches_single_runs_bit_for_bit():
     """``simulate.run_batch`` (the workspace scan's path: runs in parallel threads) on runs that
     differ in battery mass, rail height, roll gain and length gives each run's log exactly."""
@@ -164,9 +197,14 @@ def test_batch_kernel_matches_single_runs_bit_for_bit():
 def test_chunk_records_are_the_runs_own_summaries(metrics):
     """Every metric of a chunk (one reused log buffer, inverse dynamics only when a metric needs
     it) equals ``simulate(scenario).summary`` of that run, bit for bit."""
-    spec = sweep.spec_from_dict({"base": "sliding-battery", "duration": 1, "metrics": list(metrics),
-                                 "parameters": [{"path": MASS, "values": [1.5, 2.5]},
-                                                {"path": "trajectory.period", "values": [1.0, 0.5]}]})
+    spec = sweep.spec_from_dict(
+        {
+            "base": "sliding-battery",
+            "duration": 1,
+            "metrics": list(metrics),
+            "parameters": [{"path": MASS, "values": [1.5, 2.5]}, {"path": "trajectory.period", "values": [1.0, 0.5]}],
+        }
+    )
     runs = [(r.index, r.run_id, r.values) for r in spec.runs()]
     records = sweep.run_chunk(spec.base_dict, runs, spec.metrics)
     for (_, _, values), rec in zip(runs, records):
@@ -180,6 +218,7 @@ def test_skipping_inverse_dynamics_changes_only_its_columns(name):
     """Without inverse dynamics the state is the same bit for bit; only the reaction and torque
     columns are NaN, except for the laws that read a reaction moment (they keep it)."""
     from aerobalance.kernel import COLUMNS, DYNAMICS_COLUMNS, NCOL
+
     scenario = ab.preset(name, duration=1.0)
     q0 = solve_start(scenario)
     full = run_compiled(compile_scenario(scenario, q0))[0]
@@ -198,6 +237,7 @@ def test_column_statistics_match_numpy():
     """``kernel.column_stats_k`` (the summary's one pass) against numpy's reductions; a NaN
     poisons its column only."""
     from aerobalance.kernel import column_stats_k
+
     data = np.random.default_rng(3).normal(size=(501, 7))
     data[40, 5] = np.nan
     stats = np.zeros((4, 7))
@@ -213,8 +253,11 @@ def test_column_statistics_match_numpy():
 def test_failed_and_diverged_runs_are_recorded_and_do_not_stop_the_sweep(tmp_path):
     """Mass −1 fails validation (termination 'error', the message names the field); a negative
     roll gain destabilises the UAV (it crashes); the other runs complete."""
-    spec = _load(tmp_path, f'mode = "zip"\n[[parameters]]\npath = "{MASS}"\nvalues = [-1.0, 2.0, 2.0]\n'
-                           f'[[parameters]]\npath = "{KP}"\nvalues = [40.0, -400.0, 40.0]\n')
+    spec = _load(
+        tmp_path,
+        f'mode = "zip"\n[[parameters]]\npath = "{MASS}"\nvalues = [-1.0, 2.0, 2.0]\n'
+        f'[[parameters]]\npath = "{KP}"\nvalues = [40.0, -400.0, 40.0]\n',
+    )
     done = sweep.run_sweep(spec, tmp_path / "out", workers=1, progress=False, plots=False)
     t = done.table
     assert t["termination"][0] == "error" and t["error"][0].startswith("model.bodies.battery.mass: must be")
@@ -226,24 +269,37 @@ def test_failed_and_diverged_runs_are_recorded_and_do_not_stop_the_sweep(tmp_pat
 
 # --- executors and outputs ---------------------------------------------------------------------------
 
-SMALL = (f'base = "sliding-battery"\nduration = 1\n[[parameters]]\npath = "{RS}"\nvalues = [0.03, -0.03]\n'
-         f'[[parameters]]\npath = "{MASS}"\nvalues = [1.5, 2.5]\n')
+SMALL = (
+    f'base = "sliding-battery"\nduration = 1\n[[parameters]]\npath = "{RS}"\nvalues = [0.03, -0.03]\n'
+    f'[[parameters]]\npath = "{MASS}"\nvalues = [1.5, 2.5]\n'
+)
 
 
 @pytest.fixture(scope="module")
 def local_small(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("local")
     path = _spec(tmp, SMALL)
-    assert cli.main(["sweep", str(path), "--out", str(tmp / "out"), "--workers", "1", "--chunk", "1",
-                     "--no-progress"]) == 0
+    assert (
+        cli.main(["sweep", str(path), "--out", str(tmp / "out"), "--workers", "1", "--chunk", "1", "--no-progress"])
+        == 0
+    )
     return tmp / "out"
 
 
 def test_local_sweep_writes_tables_figures_and_record(local_small):
     csv_text = _table_csv(local_small)
     header = csv_text.splitlines()[0].split(",")
-    assert header == ["run_id", RS, MASS, "max_abs_roll_deg", "max_abs_dx", "max_abs_dy", "ee_max_error",
-                      "termination", "error"]
+    assert header == [
+        "run_id",
+        RS,
+        MASS,
+        "max_abs_roll_deg",
+        "max_abs_dx",
+        "max_abs_dy",
+        "ee_max_error",
+        "termination",
+        "error",
+    ]
     table = pq.read_table(local_small / "results.parquet").to_pydict()
     assert table[RS] == [0.03, 0.03, -0.03, -0.03] and table["termination"] == ["completed"] * 4
     rows = [line.split(",") for line in csv_text.splitlines()[1:]]
@@ -259,11 +315,27 @@ def test_local_sweep_writes_tables_figures_and_record(local_small):
 def test_local_and_ray_give_identical_tables(local_small, tmp_path):
     pytest.importorskip("ray", reason="ray is not installed (pip install 'aerobalance[sweep]')")
     path = _spec(tmp_path, SMALL)
-    assert cli.main(["sweep", str(path), "--out", str(tmp_path / "ray"), "--executor", "ray", "--workers", "2",
-                     "--chunk", "1", "--no-progress", "--no-plots"]) == 0
+    assert (
+        cli.main(
+            [
+                "sweep",
+                str(path),
+                "--out",
+                str(tmp_path / "ray"),
+                "--executor",
+                "ray",
+                "--workers",
+                "2",
+                "--chunk",
+                "1",
+                "--no-progress",
+                "--no-plots",
+            ]
+        )
+        == 0
+    )
     assert _table_csv(tmp_path / "ray") == _table_csv(local_small)
-    assert (pq.read_table(tmp_path / "ray" / "results.parquet").equals(
-        pq.read_table(local_small / "results.parquet")))
+    assert pq.read_table(tmp_path / "ray" / "results.parquet").equals(pq.read_table(local_small / "results.parquet"))
 
 
 @pytest.mark.parametrize("method", ["fork", "spawn"])
@@ -279,25 +351,44 @@ def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_pat
 
 def test_pool_forks_only_from_a_process_without_threads():
     """A fresh process forks its pool; while another thread runs it spawns."""
-    code = ("import threading; from aerobalance.sweep import executors; print(executors._start_method()); "
-            "e = threading.Event(); th = threading.Thread(target=e.wait); th.start(); "
-            "print(executors._start_method()); e.set(); th.join()")
+    code = (
+        "import threading; from aerobalance.sweep import executors; print(executors._start_method()); "
+        "e = threading.Event(); th = threading.Thread(target=e.wait); th.start(); "
+        "print(executors._start_method()); e.set(); th.join()"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["fork", "spawn"]
 
 
 # --- resuming ------------------------------------------------------------------------------------------
 
+
 def test_sigkill_then_rerun_completes_without_computing_a_run_twice(tmp_path):
     """SIGKILL the CLI after some runs are recorded; a torn last line is added as if the kill had
     hit a write; the rerun computes exactly the missing runs and the table is complete."""
     n = 160
-    path = _spec(tmp_path, f'base = "sliding-battery"\nduration = 3\n[[parameters]]\npath = "{KP}"\n'
-                           f'range = {{start = 30.0, stop = 50.0, num = {n}}}\n')
+    path = _spec(
+        tmp_path,
+        f'base = "sliding-battery"\nduration = 3\n[[parameters]]\npath = "{KP}"\n'
+        f"range = {{start = 30.0, stop = 50.0, num = {n}}}\n",
+    )
     out = tmp_path / "out"
     record = out / sweep.RECORD
-    cmd = [sys.executable, "-m", "aerobalance.cli", "sweep", str(path), "--out", str(out), "--workers", "2",
-           "--chunk", "2", "--no-progress", "--no-plots"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "aerobalance.cli",
+        "sweep",
+        str(path),
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+        "--chunk",
+        "2",
+        "--no-progress",
+        "--no-plots",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:

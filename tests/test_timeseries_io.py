@@ -52,10 +52,12 @@ doubles = st.floats(allow_nan=False, allow_infinity=False, allow_subnormal=True,
 @st.composite
 def column_sets(draw, special=True):
     rows = draw(st.integers(1, 40))
-    names = draw(st.lists(st.from_regex(r"[a-z][a-z0-9_]{0,8}", fullmatch=True), min_size=1, max_size=6,
-                          unique=True))
-    values = st.one_of(doubles, st.sampled_from(SPECIAL)) if special else st.one_of(doubles, st.sampled_from(
-        [v for v in SPECIAL if np.isfinite(v)]))
+    names = draw(st.lists(st.from_regex(r"[a-z][a-z0-9_]{0,8}", fullmatch=True), min_size=1, max_size=6, unique=True))
+    values = (
+        st.one_of(doubles, st.sampled_from(SPECIAL))
+        if special
+        else st.one_of(doubles, st.sampled_from([v for v in SPECIAL if np.isfinite(v)]))
+    )
     return {name: np.array(draw(st.lists(values, min_size=rows, max_size=rows)), float) for name in names}
 
 

@@ -16,11 +16,11 @@ from importlib.metadata import EntryPoint
 
 import numpy as np
 import pytest
+from plugins import extending_section
 
 import aerobalance as ab
 import aerobalance.entry_points
 from aerobalance.model import ModelError
-from plugins import extending_section
 from aerobalance.trajectories import (
     FigureEight,
     Line,
@@ -31,7 +31,6 @@ from aerobalance.trajectories import (
     trajectory_from_dict,
     trajectory_types,
 )
-
 
 
 @pytest.fixture
@@ -53,12 +52,15 @@ def _broken(base, sample, **attrs):
 
 
 @pytest.mark.parametrize("base", [FigureEight, Picking])
-@pytest.mark.parametrize("breakage, message", [
-    (lambda p, v, a, t: (p, 1.01 * v, a), "velocity differs from the central difference"),
-    (lambda p, v, a, t: (p, v, 1.01 * a), "acceleration differs from the central difference"),
-    (lambda p, v, a, t: (p + 1e-6, v, a), "offset at t = 0"),
-    (lambda p, v, a, t: (p[:-1], v, a), "shape"),
-])
+@pytest.mark.parametrize(
+    "breakage, message",
+    [
+        (lambda p, v, a, t: (p, 1.01 * v, a), "velocity differs from the central difference"),
+        (lambda p, v, a, t: (p, v, 1.01 * a), "acceleration differs from the central difference"),
+        (lambda p, v, a, t: (p + 1e-6, v, a), "offset at t = 0"),
+        (lambda p, v, a, t: (p[:-1], v, a), "shape"),
+    ],
+)
 def test_the_checks_catch_a_broken_trajectory(base, breakage, message):
     with pytest.raises(AssertionError, match=message):
         check_trajectory(_broken(base, breakage))
@@ -67,6 +69,7 @@ def test_the_checks_catch_a_broken_trajectory(base, breakage, message):
 def test_the_continuity_check_catches_an_acceleration_jump(clean_registry):
     """A line whose speed ramps linearly (constant acceleration, then none) is C¹, not C²: its
     velocity matches the differences of its position, but claiming C² fails."""
+
     def ramp(p, v, a, t):
         ta, speed = 2.0, 0.1
         s = np.where(t < ta, 0.5 * speed / ta * t**2, speed * (t - 0.5 * ta))

@@ -25,7 +25,7 @@ pick/sliding-battery), six orders below the tolerances, at half the cost.
 from __future__ import annotations
 
 import json
-from functools import lru_cache
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -37,23 +37,26 @@ from aerobalance.results import Result
 from aerobalance.scenario import Solver, Start, Stops
 from aerobalance.validation import replay as rp
 
-TIMESTEP = 5e-4   # s, MuJoCo RK4 step of the tests (see the module docstring)
-SHARE = 0.02      # of our peak (issue 8)
-FLOOR = 1e-4      # rad or m at Δt = 1 ms, scaled by Δt (docs/design.md: small residuals)
-TRACKING = 1e-6   # rad or m (issue 8)
-COND = 1e4        # task-matrix condition up to which a run is compared
-ACC = 1e3         # rad/s² or m/s²: joint acceleration up to which a run is compared
+TIMESTEP = 5e-4  # s, MuJoCo RK4 step of the tests (see the module docstring)
+SHARE = 0.02  # of our peak (issue 8)
+FLOOR = 1e-4  # rad or m at Δt = 1 ms, scaled by Δt (docs/design.md: small residuals)
+TRACKING = 1e-6  # rad or m (issue 8)
+COND = 1e4  # task-matrix condition up to which a run is compared
+ACC = 1e3  # rad/s² or m/s²: joint acceleration up to which a run is compared
 
 
-@lru_cache(maxsize=None)
+@cache
 def validated(name: str):
     return rp.validate(preset(name, duration=10.0), TIMESTEP)
 
 
 def peaks(result, n: int):
     """Our peak |roll|, |x − x₀|, |y − y₀| over the first n samples."""
-    return {"roll": np.abs(result["roll"][:n]).max(), "x": np.abs(result["x"][:n] - result.q0[0]).max(),
-            "y": np.abs(result["y"][:n] - result.q0[1]).max()}
+    return {
+        "roll": np.abs(result["roll"][:n]).max(),
+        "x": np.abs(result["x"][:n] - result.q0[0]).max(),
+        "y": np.abs(result["y"][:n] - result.q0[1]).max(),
+    }
 
 
 @pytest.mark.parametrize("name", preset_names())
@@ -76,8 +79,10 @@ def test_replay_agrees_with_mujoco(name):
     assert rep.metrics["passed"]
 
 
-@pytest.mark.parametrize("name, body", [("initial-2r", "link2"), ("sliding-battery", "link2"),
-                                        ("reaction-wheel", "link1"), ("arm-on-slider", "link1")])
+@pytest.mark.parametrize(
+    "name, body",
+    [("initial-2r", "link2"), ("sliding-battery", "link2"), ("reaction-wheel", "link1"), ("arm-on-slider", "link1")],
+)
 def test_a_wrong_model_fails(name, body):
     """A link 10 % heavier in our run only (MuJoCo keeps the true model): the roll check fails."""
     scenario = preset(name, duration=10.0)
@@ -95,9 +100,14 @@ def test_unresolved_part_does_not_validate():
     The 3R arm on the study's full zero-torque row from the square start reaches a singular
     configuration at 1.7 s of the 10 s figure-eight (docs/design.md: 3R feasibility); with the ``singular`` stop
     off it goes on, joints at thousands of rad/s, and MuJoCo's replay leaves ours."""
-    scenario = preset("initial-3r", duration=10.0, laws=(ZeroReactionTorque(),), solver=Solver(),
-                      start=Start(guess=(("q1", 0.3), ("q2", 0.8), ("q3", 0.5))),
-                      stops=Stops(condition_limit=1e12)).replace(duration=3.0)
+    scenario = preset(
+        "initial-3r",
+        duration=10.0,
+        laws=(ZeroReactionTorque(),),
+        solver=Solver(),
+        start=Start(guess=(("q1", 0.3), ("q2", 0.8), ("q3", 0.5))),
+        stops=Stops(condition_limit=1e12),
+    ).replace(duration=3.0)
     result, rep = rp.validate(scenario, TIMESTEP)
     until = rp.resolved_until(result)
     assert until is not None and until < 2.0 < result.t[-1]

@@ -39,8 +39,9 @@ print(toy_k(10))
 
 def _run_toy(tmp_path) -> str:
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    done = subprocess.run([sys.executable, str(tmp_path / "toy.py")], env=env, capture_output=True, text=True,
-                          timeout=300, check=True)
+    done = subprocess.run(
+        [sys.executable, str(tmp_path / "toy.py")], env=env, capture_output=True, text=True, timeout=300, check=True
+    )
     assert done.stdout.strip() == "45.0"
     return done.stderr
 

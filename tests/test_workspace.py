@@ -17,45 +17,47 @@ from aerobalance.cli import main
 from aerobalance.model.core import ModelError
 from aerobalance.presets import preset
 from aerobalance.scenario import Start, Stops
+from aerobalance.simulate import compile_scenario, solve_start
 from aerobalance.trajectories import trajectory_from_dict
 from aerobalance.trajectories.line import Line
-from aerobalance.simulate import compile_scenario, solve_start
 from aerobalance.workspace import compile_lines, polygon_area, scan, workspace_stops
 
 STUDY_PAIR = ("arm-on-slider", "dynamic-sliding-battery")
-L = 0.25                          # m, both links of the 2R preset arm (docs/assumptions.md)
-Q1_MAX, Q2_MAX = math.pi / 2, math.radians(140)   # docs/assumptions.md limits
-VLIM = 2.0                        # rad/s, docs/assumptions.md
+L = 0.25  # m, both links of the 2R preset arm (docs/assumptions.md)
+Q1_MAX, Q2_MAX = math.pi / 2, math.radians(140)  # docs/assumptions.md limits
+VLIM = 2.0  # rad/s, docs/assumptions.md
 
 
 # --- the line profile -------------------------------------------------------------------------------
+
 
 def test_line_profile_matches_the_pulse_and_its_integrals():
     line = Line(direction_deg=30.0, speed=0.1, accel_time=2.0, time=5.0)
     t = np.linspace(0.0, 5.0, 50001)
     pos, vel, acc = line.sample(t)
     u = np.array([math.cos(math.radians(30)), math.sin(math.radians(30))])
-    a = np.where(t < 2.0, 6 * 0.1 * t * (2.0 - t) / 2.0**3, 0.0)   # study §3.4, docs/assumptions.md
+    a = np.where(t < 2.0, 6 * 0.1 * t * (2.0 - t) / 2.0**3, 0.0)  # study §3.4, docs/assumptions.md
     np.testing.assert_allclose(acc, np.outer(a, u), atol=1e-15)
     h = t[1] - t[0]
     # central differences: velocity is the derivative of position, acceleration of velocity
     np.testing.assert_allclose((pos[2:] - pos[:-2]) / (2 * h), vel[1:-1], atol=1e-9)
     np.testing.assert_allclose((vel[2:] - vel[:-2]) / (2 * h), acc[1:-1], atol=1e-4)  # kink of a at T_a
     i = np.searchsorted(t, 2.0)
-    assert np.hypot(*vel[i]) == pytest.approx(0.1, abs=1e-12)             # speed v reached at T_a
-    assert np.hypot(*pos[i]) == pytest.approx(0.1 * 2.0 / 2, abs=1e-12)    # s(T_a) = v T_a / 2
+    assert np.hypot(*vel[i]) == pytest.approx(0.1, abs=1e-12)  # speed v reached at T_a
+    assert np.hypot(*pos[i]) == pytest.approx(0.1 * 2.0 / 2, abs=1e-12)  # s(T_a) = v T_a / 2
     assert np.allclose(vel[t > 2.0] @ u, 0.1)
 
 
 def test_slow_and_fast_profiles_twice_the_speed_in_half_the_time():
     slow, fast = Line.slow(), Line.fast()
-    assert (slow.speed, slow.accel_time) == (0.10, 2.0)                     # docs/assumptions.md
+    assert (slow.speed, slow.accel_time) == (0.10, 2.0)  # docs/assumptions.md
     assert (fast.speed, fast.accel_time) == (2 * slow.speed, slow.accel_time / 2)  # study §3.4
     assert trajectory_from_dict(Line.fast(42.0, time=7.0).to_dict()) == Line.fast(42.0, time=7.0)
 
 
-@pytest.mark.parametrize("field, value", [("speed", 0.0), ("accel_time", -1.0), ("time", float("nan")),
-                                          ("direction_deg", float("inf"))])
+@pytest.mark.parametrize(
+    "field, value", [("speed", 0.0), ("accel_time", -1.0), ("time", float("nan")), ("direction_deg", float("inf"))]
+)
 def test_line_validation_names_the_field(field, value):
     with pytest.raises(ModelError, match=f"trajectory.{field}: must be"):
         Line(**{field: value})
@@ -79,13 +81,15 @@ def test_polygon_area():
 
 # --- a fixed-base-like arm: analytic reach ------------------------------------------------------------
 
+
 def heavy_2r(**stops):
     """initial-2r with the UAV ×1e6 in mass and inertia and no gravity: the base stays put
     (momentum conserved, UAV travel ~1e-7 m), so the arm is a fixed-base 2R arm at the origin."""
     sc = preset("initial-2r")
     m = sc.model
-    model = dataclasses.replace(m, gravity=0.0, base=dataclasses.replace(m.base, mass=m.base.mass * 1e6,
-                                                                         inertia=m.base.inertia * 1e6))
+    model = dataclasses.replace(
+        m, gravity=0.0, base=dataclasses.replace(m.base, mass=m.base.mass * 1e6, inertia=m.base.inertia * 1e6)
+    )
     return sc.replace(model=model, stops=Stops(**stops))
 
 
@@ -133,8 +137,7 @@ def test_fixed_base_scan_gives_the_analytic_reach(speed):
     the velocity-level IK drifts ≤ 0.5 mm from the line by then). Lines that leave the disc:
     a ``singular`` or ``ee-error`` stop with travelled distance within 3 mm of the exit.
     """
-    s = scan(heavy_2r(), speed=speed,
-             stops=Stops(joint_limits=True, ee_error=1e-3, condition_limit=1e3))
+    s = scan(heavy_2r(), speed=speed, stops=Stops(joint_limits=True, ee_error=1e-3, condition_limit=1e3))
     p0 = np.array(s.start)
     assert p0 == pytest.approx((0.15, -0.30))
     kinds = set()
@@ -154,6 +157,7 @@ def test_fixed_base_scan_gives_the_analytic_reach(speed):
 
 # --- each stop criterion alone ------------------------------------------------------------------------
 
+
 def line_at(scenario, direction, speed="fast", **kw):
     """The line in ``direction`` (whole degrees), from a scan of N = 360/gcd(360, θ) directions."""
     n = 360 // math.gcd(360, int(direction))
@@ -162,7 +166,7 @@ def line_at(scenario, direction, speed="fast", **kw):
 
 def test_joint_limit_alone():
     stops = Stops(joint_limits=True)
-    up = line_at(heavy_2r(), 90, "fast", stops=stops)      # folds the elbow: q2 reaches 140°
+    up = line_at(heavy_2r(), 90, "fast", stops=stops)  # folds the elbow: q2 reaches 140°
     assert (up.cause, up.joint) == ("joint-limit", "q2")
     right_up = line_at(heavy_2r(), 60, "fast", stops=stops)  # link 1 swings up to +90°
     assert (right_up.cause, right_up.joint) == ("joint-limit", "q1")
@@ -174,8 +178,12 @@ def test_velocity_limit_alone_at_the_analytic_joint_speed():
     # fixed-base 2R: q̇ = J⁻¹ v u at the stop point reaches 2 rad/s there (to one step's change)
     q1, q2 = ik_2r(np.array([line.x, line.y]))
     th1 = q1 - math.pi / 2
-    J = L * np.array([[-math.sin(th1) - math.sin(th1 + q2), -math.sin(th1 + q2)],
-                      [math.cos(th1) + math.cos(th1 + q2), math.cos(th1 + q2)]])
+    J = L * np.array(
+        [
+            [-math.sin(th1) - math.sin(th1 + q2), -math.sin(th1 + q2)],
+            [math.cos(th1) + math.cos(th1 + q2), math.cos(th1 + q2)],
+        ]
+    )
     qd = np.linalg.solve(J, np.array([0.0, -Line.fast().distance(line.time)[1]]))
     assert abs(qd[1]) == pytest.approx(VLIM, rel=0.02)
 
@@ -208,6 +216,7 @@ def test_completed_when_nothing_stops():
 
 # --- the study's claims R14–R15 (parameters-and-corrections.md §6) ------------------------------------
 
+
 @pytest.fixture(scope="module")
 def study():
     """The study pair with the workspace stops (the scenario's condition limit included)."""
@@ -230,9 +239,11 @@ def test_print_the_study_areas(study, study_criteria, capsys):
         for label, scans in (("workspace stops", study), ("study criteria only", study_criteria)):
             print(f"\nworkspace areas (m², {label}): total, upper (0–180°), lower (180–360°)")
             for (name, speed), s in scans.items():
-                print(f"  {name:24s} {speed}: {s.area:.4f} {s.sector_area(0, 180):.4f} "
-                      f"{s.sector_area(180, 360):.4f}  {s.counts()}")
-    for s in study.values():   # star shaped about the start: the two halves add up to the whole
+                print(
+                    f"  {name:24s} {speed}: {s.area:.4f} {s.sector_area(0, 180):.4f} "
+                    f"{s.sector_area(180, 360):.4f}  {s.counts()}"
+                )
+    for s in study.values():  # star shaped about the start: the two halves add up to the whole
         assert s.sector_area(0, 180) + s.sector_area(180, 360) == pytest.approx(s.area, rel=1e-12)
 
 
@@ -257,7 +268,7 @@ def test_r14_our_singular_stops_are_the_study_velocity_limit_stops(study_criteri
                 assert 0 < y.time - x.time <= 0.025 and math.dist((x.x, x.y), (y.x, y.y)) < 2.5e-3, (x, y)
             else:
                 assert x == y
-    assert n_singular == 16   # 12 slow, 4 fast, all in the directions −6° to 66°
+    assert n_singular == 16  # 12 slow, 4 fast, all in the directions −6° to 66°
 
 
 def test_r14_workspace_is_asymmetric(study):
@@ -285,7 +296,7 @@ def test_r14_asymmetry_is_set_by_the_initial_configuration(study, name):
 def test_r15_decoupled_dynamic_battery_is_larger_especially_upward(study, speed):
     aos, dsb = study[("arm-on-slider", speed)], study[("dynamic-sliding-battery", speed)]
     assert dsb.area > 1.15 * aos.area
-    assert dsb.sector_area(0, 180) > 1.3 * aos.sector_area(0, 180)         # upward: much larger
+    assert dsb.sector_area(0, 180) > 1.3 * aos.sector_area(0, 180)  # upward: much larger
     assert dsb.sector_area(180, 360) == pytest.approx(aos.sector_area(180, 360), rel=0.05)  # lower: similar
 
 
@@ -296,12 +307,13 @@ def test_r15_deviation_straight_up_the_arm_on_slider_reaches_higher(study):
     for speed in ("slow", "fast"):
         up = {name: next(x for x in study[(name, speed)].lines if x.direction_deg == 90.0) for name in STUDY_PAIR}
         assert (up["dynamic-sliding-battery"].cause, up["dynamic-sliding-battery"].joint) == ("joint-limit", "q2")
-        fold = math.sqrt(2 * L * L * (1 + math.cos(Q2_MAX)))   # |EE − joint 1| at q2 = 140°
+        fold = math.sqrt(2 * L * L * (1 + math.cos(Q2_MAX)))  # |EE − joint 1| at q2 = 140°
         assert up["dynamic-sliding-battery"].y == pytest.approx(-math.sqrt(fold**2 - 0.15**2), abs=5e-3)
         assert up["arm-on-slider"].y > up["dynamic-sliding-battery"].y + 0.2
 
 
 # --- parallel and serial, bad inputs, the command -------------------------------------------------------
+
 
 def test_lines_compiled_once_equal_lines_compiled_each():
     """compile_lines reuses one compiled scenario and only resamples the path per direction."""
@@ -327,17 +339,25 @@ def test_lines_beyond_the_horizon_run_again_to_the_same_result(monkeypatch):
     """Lines still going at the first horizon run again to max_time; the result is the same as
     one run to max_time (a line's steps do not depend on its length)."""
     from aerobalance import workspace
+
     sc = preset("dynamic-sliding-battery")
     whole = scan(sc, directions=6, speed="fast")
-    monkeypatch.setattr(workspace, "HORIZON", 0.8)   # every line is still going at 0.8 s
+    monkeypatch.setattr(workspace, "HORIZON", 0.8)  # every line is still going at 0.8 s
     assert min(x.time for x in whole.lines) > 0.8
     assert scan(sc, directions=6, speed="fast") == whole
     assert scan(sc, directions=6, speed="fast", parallel=False) == whole
 
 
-@pytest.mark.parametrize("kw, field", [(dict(directions=0), "directions"), (dict(directions=-3), "directions"),
-                                       (dict(speed="medium"), "speed"), (dict(max_time=0.0), "max_time"),
-                                       (dict(chunk=-1), "chunk")])
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        (dict(directions=0), "directions"),
+        (dict(directions=-3), "directions"),
+        (dict(speed="medium"), "speed"),
+        (dict(max_time=0.0), "max_time"),
+        (dict(chunk=-1), "chunk"),
+    ],
+)
 def test_bad_scan_inputs_name_the_field(kw, field):
     with pytest.raises(ModelError, match=f"^{field}: must be"):
         scan(preset("initial-2r"), **kw)
@@ -354,8 +374,7 @@ def test_command_writes_csv_table_and_figure(tmp_path, capsys):
     assert main(["workspace", "initial-2r", "--directions", "6", "--speed", "fast", "--out", str(tmp_path)]) == 0
     rows = list(csv.DictReader(open(tmp_path / "workspace.csv")))
     assert [float(r["direction_deg"]) for r in rows] == [0, 60, 120, 180, 240, 300]
-    assert all(r["cause"] in ("joint-limit", "velocity-limit", "uav-translation", "ee-error", "singular")
-               for r in rows)
+    assert all(r["cause"] in ("joint-limit", "velocity-limit", "uav-translation", "ee-error", "singular") for r in rows)
     assert "| initial-2r | fast | 6 |" in (tmp_path / "workspace.md").read_text()
     assert (tmp_path / "workspace.png").stat().st_size > 10_000
     assert "6 lines in" in capsys.readouterr().out

@@ -19,8 +19,15 @@ if TYPE_CHECKING:
 
 # the public names load on first use: ``import aerobalance`` and the CLI's ``list`` and ``--help``
 # do not pay for numba, scipy or the compiled loop
-_PUBLIC = {"Model": "model", "Result": "results", "Scenario": "scenario", "load": "scenario", "loads": "scenario",
-           "preset": "presets", "preset_names": "presets"}
+_PUBLIC = {
+    "Model": "model",
+    "Result": "results",
+    "Scenario": "scenario",
+    "load": "scenario",
+    "loads": "scenario",
+    "preset": "presets",
+    "preset_names": "presets",
+}
 
 __all__ = ["Model", "Result", "Scenario", "load", "loads", "preset", "preset_names", "simulate", "__version__"]
 

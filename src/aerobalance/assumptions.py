@@ -9,14 +9,20 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ("counterweight arm", "two 0.25 m links, 1.0 kg each, at joint 1; it carries the battery's 2 kg"),
     ("reaction wheel", "at the UAV CoG, I_RW = 0.01 kg·m², massless; speed limit 600 rad/s for the report"),
     ("joint zeros", "arm joint 1, counterweight joint 1 and pendulum α = −π/2 (q = 0 hangs down); others α = 0"),
-    ("start", "UAM at rest in static equilibrium at the origin, φ = 0; EE at (0.15, −0.30) m from the UAV CoG; "
-              "elbow q2 > 0; counterweights and zero-torque arm sides balanced, solved with the arm"),
+    (
+        "start",
+        "UAM at rest in static equilibrium at the origin, φ = 0; EE at (0.15, −0.30) m from the UAV CoG; "
+        "elbow q2 > 0; counterweights and zero-torque arm sides balanced, solved with the arm",
+    ),
     ("counterweight start", "its CoG 0.19 m below the UAV CoG"),
     ("roll integrator", "preloaded with the static moment the laws leave"),
     ("hover feed-forward", "U1 = M g + PID (total mass, payload excluded)"),
     ("figure-eight", "x = x₀ + 0.10 sin θ, y = y₀ + 0.05 sin 2θ, θ = 2π s(t/T), quintic s, T = 19 s or 10 s"),
     ("workspace lines", "a(t) = 6 v t (T_a − t)/T_a³ up to v: slow 0.10 m/s in 2 s, fast 0.20 m/s in 1 s"),
-    ("picking path", "approach (+0.06, −0.04) m in 0–8.5 s, grasp, slow retreat until lift-off, then faster, at rest at 20 s"),
+    (
+        "picking path",
+        "approach (+0.06, −0.04) m in 0–8.5 s, grasp, slow retreat until lift-off, then faster, at rest at 20 s",
+    ),
     ("singularity", "condition number of the task matrix above 1e6 ends a run"),
     ("crash", "0.5 m of altitude lost, or a roll beyond 1.2 rad, ends a run"),
 )

@@ -23,22 +23,29 @@ def time_scenario(scenario, repeat: int = 5) -> dict:
         runner.run(cs)
         best = min(best, time.perf_counter() - t0)
     steps = len(data)
-    return {"steps": steps, "first_call_s": first, "us_per_step": best / max(steps, 1) * 1e6,
-            "data": data, "compiled": cs}
+    return {
+        "steps": steps,
+        "first_call_s": first,
+        "us_per_step": best / max(steps, 1) * 1e6,
+        "data": data,
+        "compiled": cs,
+    }
 
 
 def base_and_joint_forces(scenario, data) -> np.ndarray:
     """The generalized forces of a run per step, our q order: U1 along body y, U2, joint torques."""
     from .kernel import COLUMNS, NCOL
+
     col = {c: i for i, c in enumerate(COLUMNS)}
     n = scenario.model.n_joints
     u1, u2, phi = data[:, col["U1"]], data[:, col["U2"]], data[:, col["roll"]]
-    return np.column_stack([-u1 * np.sin(phi), u1 * np.cos(phi), u2, data[:, NCOL + 3 * n:NCOL + 4 * n]])
+    return np.column_stack([-u1 * np.sin(phi), u1 * np.cos(phi), u2, data[:, NCOL + 3 * n : NCOL + 4 * n]])
 
 
 def _cpu_seconds() -> float:
     """CPU time of this process and of its finished children (a sweep pool's workers)."""
     import resource
+
     own = resource.getrusage(resource.RUSAGE_SELF)
     kids = resource.getrusage(resource.RUSAGE_CHILDREN)
     return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
@@ -52,6 +59,7 @@ def time_sweep(spec, workers: int) -> dict:
     from pathlib import Path
 
     from .sweep import run_chunk, run_sweep
+
     first = spec.runs()[0]
     run_chunk(spec.base_dict, [(first.index, first.run_id, first.values)], spec.metrics)
     out = Path(tempfile.mkdtemp(prefix="aerobalance-sweep-bench-"))
@@ -68,6 +76,7 @@ def sweep_stages(spec, n: int = 40) -> dict:
     the balanced start solved afresh), in this process over the first ``n`` runs, and the
     kernel's µs per step."""
     from .sweep import RunPath, clear_start_cache
+
     clock: dict[str, float] = {}
     last = [time.process_time()]
 

@@ -74,8 +74,11 @@ def main(argv=None) -> int:
             where = f"the full traceback is in {write_traceback(args.command)}"
         except OSError:
             where = "no traceback file could be written"
-        print(f"aerobalance {args.command}: internal error {type(exc).__name__}: {_message(exc)[:200]}; {where}; "
-              "please report it", file=sys.stderr)
+        print(
+            f"aerobalance {args.command}: internal error {type(exc).__name__}: {_message(exc)[:200]}; {where}; "
+            "please report it",
+            file=sys.stderr,
+        )
         return 1
 
 

@@ -53,7 +53,8 @@ def metrics(result) -> dict:
         "duration_s": s.run_duration,
         # a scenario file's --duration changes the run length only, not its trajectory: show both
         "trajectory_s": s.trajectory.duration,
-        "termination": summary["termination"] if result.termination == "completed"
+        "termination": summary["termination"]
+        if result.termination == "completed"
         else f"{summary['termination']} at {summary['simulated_time']:.2f} s",
         "max_roll_deg": summary["max_abs_roll_deg"],
         "max_dx_mm": 1e3 * summary["max_abs_dx"],

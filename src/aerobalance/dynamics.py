@@ -1,4 +1,5 @@
-"""Planar recursive Newton–Euler inverse dynamics on the moving UAV (study §3.1, §3.3; docs/equations.md, "Inverse dynamics").
+"""Planar recursive Newton–Euler inverse dynamics on the moving UAV (study §3.1, §3.3;
+docs/equations.md, "Inverse dynamics").
 
 Given the base motion (v_b, a_b), the joints (q, q̇, q̈) and external point forces, the
 forward pass gives every body's angular velocity and acceleration and its CoG acceleration;
@@ -11,8 +12,8 @@ M_i = I_i α_i + (c_i − r_B) × m_i (a_ci − g⃗) − (r_f − r_B) × F_ext
 from __future__ import annotations
 
 import numpy as np
-from .jit import no_alloc
 
+from .jit import no_alloc
 from .kinematics import _frames, _split, compiled
 from .model.compiled import PRISMATIC, REVOLUTE, body_mask
 from .model.core import Model
@@ -76,13 +77,16 @@ def rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
         dy = c[i, 1] - p[0, 1]
         rx = fpt[i, 0] - p[0, 0]
         ry = fpt[i, 1] - p[0, 1]
-        wrench[i, 5] = (cm.inertia[i] * al + dx * m * (acy + g) - dy * m * acx
-                        - (rx * fext[i, 1] - ry * fext[i, 0]))
+        wrench[i, 5] = cm.inertia[i] * al + dx * m * (acy + g) - dy * m * acx - (rx * fext[i, 1] - ry * fext[i, 0])
         # own part of the wrench from the parent, moment about p_i
         wrench[i, 0] = fx
         wrench[i, 1] = fy
-        wrench[i, 2] = (cm.inertia[i] * al + ex * m * (acy + g) - ey * m * acx
-                        - ((fpt[i, 0] - p[i, 0]) * fext[i, 1] - (fpt[i, 1] - p[i, 1]) * fext[i, 0]))
+        wrench[i, 2] = (
+            cm.inertia[i] * al
+            + ex * m * (acy + g)
+            - ey * m * acx
+            - ((fpt[i, 0] - p[i, 0]) * fext[i, 1] - (fpt[i, 1] - p[i, 1]) * fext[i, 0])
+        )
     # backward pass: children after parents, so sweep from the leaves
     for i in range(nb - 1, 0, -1):
         par = cm.parent[i]

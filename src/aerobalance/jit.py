@@ -31,8 +31,18 @@ from numba.core import event
 
 PACKAGE = Path(__file__).parent
 # the files whose code or constants end up in compiled functions
-COMPILED_SOURCES = ("jit.py", "layout.py", "run_data.py", "linalg.py", "kinematics.py", "dynamics.py", "stages.py",
-                    "kernel.py", "model/compiled.py", "balancing/*.py")
+COMPILED_SOURCES = (
+    "jit.py",
+    "layout.py",
+    "run_data.py",
+    "linalg.py",
+    "kinematics.py",
+    "dynamics.py",
+    "stages.py",
+    "kernel.py",
+    "model/compiled.py",
+    "balancing/*.py",
+)
 
 
 def source_stamp() -> str:
@@ -137,8 +147,10 @@ class CompileNotice(event.Listener):
         tty = getattr(out, "isatty", lambda: False)()
         with self._lock:
             self._stop.set()
-            out.write(("\r" if tty else "") + f"aerobalance: compiled in {time.perf_counter() - self.started:.1f} s "
-                      f"({self.functions} functions)\n")
+            out.write(
+                ("\r" if tty else "") + f"aerobalance: compiled in {time.perf_counter() - self.started:.1f} s "
+                f"({self.functions} functions)\n"
+            )
             out.flush()
 
 

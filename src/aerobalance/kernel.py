@@ -12,17 +12,29 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from . import stages
-from .jit import jitted, stage
-from .layout import (CAUSES, COL, COLUMNS, COMPLETED, DYNAMICS_COLUMNS, I_NSTEPS, N_IPAR, N_PAR, NCOL, SOLVER_CODES,
-                     S)
-from .layout import *  # noqa: F401,F403  the parameter and cause names, for callers of the kernel
-from .linalg import solve_stack_k
 from .balancing.dispatch import law_rows
+from .jit import jitted, stage
+from .layout import *  # noqa: F401,F403  the parameter and cause names, for callers of the kernel
+from .layout import CAUSES, COL, COLUMNS, COMPLETED, DYNAMICS_COLUMNS, I_NSTEPS, N_IPAR, N_PAR, NCOL, SOLVER_CODES, S
+from .linalg import solve_stack_k
 from .run_data import make_data
 
-__all__ = ["CAUSES", "COL", "COLUMNS", "DYNAMICS_COLUMNS", "N_IPAR", "N_PAR", "NCOL", "SOLVER_CODES",
-           "column_stats_k", "rows_at_start_k", "run_k", "solve_stack_k"]
+__all__ = [
+    "CAUSES",
+    "COL",
+    "COLUMNS",
+    "DYNAMICS_COLUMNS",
+    "N_IPAR",
+    "N_PAR",
+    "NCOL",
+    "SOLVER_CODES",
+    "column_stats_k",
+    "rows_at_start_k",
+    "run_k",
+    "solve_stack_k",
+]
 
 
 @jitted
@@ -32,8 +44,23 @@ def run_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, tra
     ``plugins`` is the table of plug-in law hooks (:func:`aerobalance.balancing.hooks.plugin_tables`).
     Returns (rows logged, cause code, detail (joint index or −1), last condition number).
     """
-    d = make_data(cm.parent.shape[0], cm.n_joints, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel,
-                  law_i, law_f, qb0, qm0)
+    d = make_data(
+        cm.parent.shape[0],
+        cm.n_joints,
+        par,
+        ipar,
+        sets,
+        winv,
+        qlo,
+        qhi,
+        vlim,
+        traj_pos,
+        traj_vel,
+        law_i,
+        law_f,
+        qb0,
+        qm0,
+    )
     logged, cause, detail = steps(cm, d, out, plugins)
     return logged, cause, detail, d.s[S.cond]
 
@@ -71,12 +98,28 @@ def steps(cm, d, out, plugins):
 
 
 @jitted
-def rows_at_start_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, plugins,
-                    t, r0):
+def rows_at_start_k(
+    cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, plugins, t, r0
+):
     """The stack (A, b) after law t alone wrote its rows from row r0 at step 0, every other entry
     NaN: what a law's ``rows`` hook writes, for the conformance suite and plug-in authors."""
-    d = make_data(cm.parent.shape[0], cm.n_joints, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel,
-                  law_i, law_f, qb0, qm0)
+    d = make_data(
+        cm.parent.shape[0],
+        cm.n_joints,
+        par,
+        ipar,
+        sets,
+        winv,
+        qlo,
+        qhi,
+        vlim,
+        traj_pos,
+        traj_vel,
+        law_i,
+        law_f,
+        qb0,
+        qm0,
+    )
     _first_rows(cm, d, plugins[0], t, r0)
     return d.A.copy(), d.b.copy()
 

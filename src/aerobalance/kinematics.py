@@ -1,4 +1,5 @@
-"""Kinematics and momentum of the planar tree (study §2.2, eqs 2.2.5–2.2.9; docs/equations.md, "Kinematics and momentum").
+"""Kinematics and momentum of the planar tree (study §2.2, eqs 2.2.5–2.2.9; docs/equations.md,
+"Kinematics and momentum").
 
 Two layers, one implementation: compiled kernels (``*_k``, numba, on the arrays of
 :class:`~aerobalance.model.compiled.CompiledModel`, writing into caller buffers, no
@@ -15,8 +16,8 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from .jit import no_alloc
 
+from .jit import no_alloc
 from .model.compiled import PRISMATIC, REVOLUTE, CompiledModel, compile_model
 from .model.core import Model
 
@@ -67,7 +68,8 @@ def body_point_k(cs, p, body, local, out):
 
 @no_alloc
 def point_jacobian_k(cm, cs, p, body, rx, ry, J, slot):
-    """J[slot] (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (docs/equations.md, "Kinematics and momentum").
+    """J[slot] (2 × n) = ∂r/∂q_m of world point (rx, ry) fixed on ``body`` (docs/equations.md,
+    "Kinematics and momentum").
 
     Walks up the body's chain: a revolute joint at p_j gives S(r − p_j), a prismatic one its
     slide axis. ``J`` is 3-D so a body's slot is written in place (no array view per call).
@@ -176,6 +178,8 @@ def inv3_k(A, out):
     c01 = a12 * a20 - a10 * a22
     c02 = a10 * a21 - a11 * a20
     det = a00 * c00 + a01 * c01 + a02 * c02
+    if det == 0.0:  # singular: the caller reads the determinant (never divide by zero in the loop)
+        return det
     inv = 1.0 / det
     out[0, 0] = c00 * inv
     out[0, 1] = (a02 * a21 - a01 * a22) * inv
@@ -266,6 +270,7 @@ def momentum_matrix(model: Model, q, bodies=None) -> np.ndarray:
     mask = np.ones(nb, np.int64)
     if bodies is not None:
         from .model.compiled import body_mask
+
         mask = body_mask(model, bodies)
     Hb, Hm = np.zeros((3, 3)), np.zeros((3, n))
     momentum_matrix_k(cm, mask, p[0], c, Jc, Jt, Hb, Hm)
@@ -294,7 +299,8 @@ def _set_masses(model: Model, bodies: tuple[str, ...] | None):
 
 
 def generalized_jacobian(model: Model, q, L, body: str, local=(0.0, 0.0)):
-    """(J*, p₀) with v_e = J* q̇_m + p₀ at momentum L (study eqs 2.2.8–2.2.9, Umetani–Yoshida; docs/equations.md, "Generalized Jacobian")."""
+    """(J*, p₀) with v_e = J* q̇_m + p₀ at momentum L (study eqs 2.2.8–2.2.9, Umetani–Yoshida;
+    docs/equations.md, "Generalized Jacobian")."""
     H = momentum_matrix(model, q)
     J = point_jacobian(model, q, body, local)
     Hb_inv = np.linalg.inv(H[:, :3])

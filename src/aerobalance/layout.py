@@ -11,62 +11,155 @@ from collections import namedtuple
 
 # fixed columns of the log (one row per step); then q, qd, qdd, tau (n each). Without inverse
 # dynamics (ipar[I_DYNAMICS] = 0) the reaction columns and tau are NaN.
-COLUMNS = ("t", "x", "y", "roll", "vx", "vy", "omega", "ee_x", "ee_y", "ee_x_des", "ee_y_des", "U1", "U2",
-           "Px", "Py", "K", "reaction_force_x", "reaction_force_y", "reaction_moment", "net_moment",
-           "cond", "payload_fx", "payload_fy", "contact_force", "saturated", "uav_momentum", "K_arm",
-           "ee_error")
+COLUMNS = (
+    "t",
+    "x",
+    "y",
+    "roll",
+    "vx",
+    "vy",
+    "omega",
+    "ee_x",
+    "ee_y",
+    "ee_x_des",
+    "ee_y_des",
+    "U1",
+    "U2",
+    "Px",
+    "Py",
+    "K",
+    "reaction_force_x",
+    "reaction_force_y",
+    "reaction_moment",
+    "net_moment",
+    "cond",
+    "payload_fx",
+    "payload_fy",
+    "contact_force",
+    "saturated",
+    "uav_momentum",
+    "K_arm",
+    "ee_error",
+)
 NCOL = len(COLUMNS)
 DYNAMICS_COLUMNS = ("reaction_force_x", "reaction_force_y", "reaction_moment", "net_moment")
 # the log's column index by name, for the compiled stages: ``COL.roll`` is the roll column
 COL = namedtuple("Columns", COLUMNS)(*range(NCOL))
 
-CAUSES = ("completed", "non-finite", "singular", "crash", "joint-limit", "velocity-limit",
-          "uav-translation", "ee-error")
+CAUSES = (
+    "completed",
+    "non-finite",
+    "singular",
+    "crash",
+    "joint-limit",
+    "velocity-limit",
+    "uav-translation",
+    "ee-error",
+)
 COMPLETED, NONFINITE, SINGULAR, CRASH, JOINT_LIMIT, VELOCITY_LIMIT, UAV_TRANSLATION, EE_ERROR = range(len(CAUSES))
 SOLVER_CODES = {"exact": 0, "weighted-min-norm": 1, "damped-least-squares": 2}
 
 # the float run parameters ``par`` (SI units; written by simulate.compile_scenario)
 FLOAT_PARAMETERS = (
-    "dt",            # s, the step
-    "kp_y", "kd_y", "ki_y", "kp_roll", "kd_roll", "ki_roll",  # PID gains (study Table 1.2)
-    "ff_mass",       # kg, hover feed-forward mass (0: off)
-    "damping",       # λ of damped least squares
-    "ns_gain",       # 1/s, null-space objective gain
-    "crash_drop",    # m of altitude loss that is a crash
-    "cond_limit",    # condition number that is singular
-    "uav_x_stop",    # m of UAV travel that stops the run (0: off)
+    "dt",  # s, the step
+    "kp_y",
+    "kd_y",
+    "ki_y",
+    "kp_roll",
+    "kd_roll",
+    "ki_roll",  # PID gains (study Table 1.2)
+    "ff_mass",  # kg, hover feed-forward mass (0: off)
+    "damping",  # λ of damped least squares
+    "ns_gain",  # 1/s, null-space objective gain
+    "crash_drop",  # m of altitude loss that is a crash
+    "cond_limit",  # condition number that is singular
+    "uav_x_stop",  # m of UAV travel that stops the run (0: off)
     "ee_error_stop",  # m of EE error that stops the run (0: off)
-    "track_gain",    # 1/s, closed-loop EE tracking gain
-    "pay_mass", "pay_stiffness", "pay_rest_height",  # the payload (study §5.1)
-    "iphi0",         # rad·s, the roll integrator's preload (docs/design.md)
-    "ee_local_x", "ee_local_y",  # m, the EE point in its body's frame
-    "crash_roll",    # rad of roll that is a crash
+    "track_gain",  # 1/s, closed-loop EE tracking gain
+    "pay_mass",
+    "pay_stiffness",
+    "pay_rest_height",  # the payload (study §5.1)
+    "iphi0",  # rad·s, the roll integrator's preload (docs/design.md)
+    "ee_local_x",
+    "ee_local_y",  # m, the EE point in its body's frame
+    "crash_roll",  # rad of roll that is a crash
 )
-(P_DT, P_KPY, P_KDY, P_KIY, P_KPR, P_KDR, P_KIR, P_FF_MASS, P_DAMPING, P_NS_GAIN, P_CRASH, P_COND,
- P_UAV_X, P_EE_ERR, P_TRACK_GAIN, P_PAY_MASS, P_PAY_K, P_PAY_YS, P_IPHI0, P_EE_LX, P_EE_LY,
- P_CRASH_ROLL) = range(len(FLOAT_PARAMETERS))
+(
+    P_DT,
+    P_KPY,
+    P_KDY,
+    P_KIY,
+    P_KPR,
+    P_KDR,
+    P_KIR,
+    P_FF_MASS,
+    P_DAMPING,
+    P_NS_GAIN,
+    P_CRASH,
+    P_COND,
+    P_UAV_X,
+    P_EE_ERR,
+    P_TRACK_GAIN,
+    P_PAY_MASS,
+    P_PAY_K,
+    P_PAY_YS,
+    P_IPHI0,
+    P_EE_LX,
+    P_EE_LY,
+    P_CRASH_ROLL,
+) = range(len(FLOAT_PARAMETERS))
 N_PAR = len(FLOAT_PARAMETERS)
 
 # the integer run parameters ``ipar``
-INT_PARAMETERS = ("n_steps", "solver", "ee_body", "report_set", "ns_set", "joint_limits", "velocity_limits",
-                  "payload", "grasp_step", "symplectic", "dynamics")
-(I_NSTEPS, I_SOLVER, I_EE_BODY, I_REPORT_SET, I_NS_SET, I_JOINT_LIMITS, I_VEL_LIMITS, I_PAY_ON,
- I_GRASP_STEP, I_SYMPLECTIC, I_DYNAMICS) = range(len(INT_PARAMETERS))
+INT_PARAMETERS = (
+    "n_steps",
+    "solver",
+    "ee_body",
+    "report_set",
+    "ns_set",
+    "joint_limits",
+    "velocity_limits",
+    "payload",
+    "grasp_step",
+    "symplectic",
+    "dynamics",
+)
+(
+    I_NSTEPS,
+    I_SOLVER,
+    I_EE_BODY,
+    I_REPORT_SET,
+    I_NS_SET,
+    I_JOINT_LIMITS,
+    I_VEL_LIMITS,
+    I_PAY_ON,
+    I_GRASP_STEP,
+    I_SYMPLECTIC,
+    I_DYNAMICS,
+) = range(len(INT_PARAMETERS))
 N_IPAR = len(INT_PARAMETERS)
 
 # the scalars of one run's state and of one step (``Data.s``), by name
-SCALARS = ("x0", "y0",                   # m, the start position (the altitude loop's set-point)
-           "iy", "iphi",                 # the PID integrals (up to step k − 1)
-           "ey",                         # m, altitude error at k
-           "U1_cmd", "U2_cmd",           # N, N·m, the controller's command at k
-           "U1", "U2",                   # N, N·m, what the plant delivers to the UAV at k
-           "roll_ref",                   # rad, the roll set-point (outer loop; 0 without one)
-           "fx", "fy", "contact",        # N, the external force on the EE at k and its contact part
-           "cond",                       # condition number of the last solve
-           "net",                        # N·m, the moment of every body on the UAV
-           "saturated",                  # 1 when a law saturated at k
-           "k_arm",                      # kg·m²/s, the arm side's angular momentum (zero torque)
-           "ee_error")                   # m, |EE − desired| at k
+SCALARS = (
+    "x0",
+    "y0",  # m, the start position (the altitude loop's set-point)
+    "iy",
+    "iphi",  # the PID integrals (up to step k − 1)
+    "ey",  # m, altitude error at k
+    "U1_cmd",
+    "U2_cmd",  # N, N·m, the controller's command at k
+    "U1",
+    "U2",  # N, N·m, what the plant delivers to the UAV at k
+    "roll_ref",  # rad, the roll set-point (outer loop; 0 without one)
+    "fx",
+    "fy",
+    "contact",  # N, the external force on the EE at k and its contact part
+    "cond",  # condition number of the last solve
+    "net",  # N·m, the moment of every body on the UAV
+    "saturated",  # 1 when a law saturated at k
+    "k_arm",  # kg·m²/s, the arm side's angular momentum (zero torque)
+    "ee_error",
+)  # m, |EE − desired| at k
 S = namedtuple("Scalars", SCALARS)(*range(len(SCALARS)))
 N_SCALARS = len(SCALARS)
 

@@ -17,7 +17,8 @@ from .kinematics import inv3_k
 
 @no_alloc
 def add_row(A, b, r, g0, g1, g2, Gm, target, X, y):
-    """Row r of A q̇ = b for a velocity Gb·v_b + Gm·q̇ = target, with v_b = y − X q̇ (study §1.3; docs/equations.md, "The task stack")."""
+    """Row r of A q̇ = b for a velocity Gb·v_b + Gm·q̇ = target, with v_b = y − X q̇ (study §2.2;
+    docs/equations.md, "Task stack")."""
     for k in range(A.shape[1]):
         A[r, k] = Gm[k] - (g0 * X[0, k] + g1 * X[1, k] + g2 * X[2, k])
     b[r] = target - (g0 * y[0] + g1 * y[1] + g2 * y[2])
@@ -78,7 +79,8 @@ def norm1(M, k):
 
 @no_alloc
 def solve_stack_k(A, b, kind, damping, winv, q0, qd, B, Binv, work, tmp):
-    """Solve A q̇ = b (study §1.3, §4.1; docs/equations.md, "Solvers"); returns the condition-number estimate (inf if singular).
+    """Solve A q̇ = b (study §2.2, §4.3; docs/equations.md, "Task stack"); returns the
+    condition-number estimate (inf if singular).
 
     kind 0: exact (square A); 1: weighted minimum norm W⁻¹Aᵀ(AW⁻¹Aᵀ)⁻¹b; 2: damped least
     squares W⁻¹Aᵀ(AW⁻¹Aᵀ + λ²I)⁻¹b. For 1 and 2 the secondary velocity q0 is projected into

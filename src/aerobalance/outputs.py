@@ -65,7 +65,7 @@ def _alive(pid: int) -> bool:
 def _remove_abandoned(out: Path) -> None:
     """Delete ``.<name>.partial-<pid>`` / ``.old-<pid>`` folders left by killed runs."""
     for p in out.parent.glob(glob.escape(f".{out.name}.") + "*-*"):
-        kind, _, pid = p.name[len(out.name) + 2:].rpartition("-")
+        kind, _, pid = p.name[len(out.name) + 2 :].rpartition("-")
         if kind in ("partial", "old") and pid.isdigit() and not _alive(int(pid)):
             shutil.rmtree(p, ignore_errors=True)
 
@@ -81,11 +81,15 @@ def staged_folder(out, force: bool = False):
     out = Path(out)
     check_folder_target(out)
     if Path.cwd().resolve().is_relative_to(out.resolve()) or out.resolve() == Path.home().resolve():
-        raise field_error("--out", "a folder that holds neither the working directory nor the home folder "
-                          "(it is replaced as a whole)", str(out))
+        raise field_error(
+            "--out",
+            "a folder that holds neither the working directory nor the home folder (it is replaced as a whole)",
+            str(out),
+        )
     if out.is_dir() and any(out.iterdir()) and not (force or _is_earlier_run(out)):
-        raise field_error("--out", "an empty folder or an earlier run's (or give --force to replace it)",
-                          f"{out} holds other files")
+        raise field_error(
+            "--out", "an empty folder or an earlier run's (or give --force to replace it)", f"{out} holds other files"
+        )
     tmp = out.parent / f".{out.name}.partial-{os.getpid()}"
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -161,6 +165,7 @@ class FolderLock:
 
     def __init__(self, folder, name: str = "sweep.lock"):
         import fcntl
+
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         self.path = folder / name
@@ -171,8 +176,9 @@ class FolderLock:
             self._fh.seek(0)
             holder = self._fh.read().strip() or "another process"
             self._fh.close()
-            raise ModelError(f"--out: must be a folder no other sweep is writing; {holder} holds {self.path}, "
-                             f"got {str(folder)!r}") from None
+            raise ModelError(
+                f"--out: must be a folder no other sweep is writing; {holder} holds {self.path}, got {str(folder)!r}"
+            ) from None
         self._fh.seek(0)
         self._fh.truncate()
         self._fh.write(f"process {os.getpid()} (since {time.strftime('%Y-%m-%dT%H:%M:%S%z')})\n")

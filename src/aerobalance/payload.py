@@ -38,6 +38,7 @@ def pick_name(config: str) -> str:
 def run_picks(configs=PICK_CONFIGS):
     """Simulate the picking preset of each configuration; returns the Results in order."""
     from .simulate import simulate
+
     for c in configs:
         if pick_name(c) not in preset_names():
             raise field_error("config", f"one of {', '.join(PICK_CONFIGS)}", c)
@@ -56,20 +57,23 @@ def pick_table(results, reference="sliding-battery"):
     rows = []
     for r in results:
         s = r.summary
-        rows.append({
-            "config": r.scenario.name.removeprefix(PREFIX),
-            "termination": s["termination"] + ("" if s["termination"] == "completed"
-                                               else f" at {s['simulated_time']:.3f} s"),
-            "lift_off_s": s.get("lift_off_time"),
-            "max_roll_deg": math.degrees(s["max_roll"]),
-            "min_roll_deg": math.degrees(s["min_roll"]),
-            "max_abs_roll_deg": s["max_abs_roll_deg"],
-            f"ratio_to_{ref.scenario.name.removeprefix(PREFIX)}": (s["max_abs_roll_deg"] / ref_roll
-                                                                  if ref_roll > 0 else math.inf),
-            "altitude_loss_mm": 1e3 * max(0.0, float(np.max(r.q0[1] - r["y"]))),
-            "max_abs_dx_mm": 1e3 * s["max_abs_dx"],
-            "ee_max_error_mm": 1e3 * s["ee_max_error"],
-            "within_velocity_limits": "no" if s["joints_over_speed_limit"] else "yes",
-            "joints_over_speed_limit": " ".join(s["joints_over_speed_limit"]),
-        })
+        rows.append(
+            {
+                "config": r.scenario.name.removeprefix(PREFIX),
+                "termination": s["termination"]
+                + ("" if s["termination"] == "completed" else f" at {s['simulated_time']:.3f} s"),
+                "lift_off_s": s.get("lift_off_time"),
+                "max_roll_deg": math.degrees(s["max_roll"]),
+                "min_roll_deg": math.degrees(s["min_roll"]),
+                "max_abs_roll_deg": s["max_abs_roll_deg"],
+                f"ratio_to_{ref.scenario.name.removeprefix(PREFIX)}": (
+                    s["max_abs_roll_deg"] / ref_roll if ref_roll > 0 else math.inf
+                ),
+                "altitude_loss_mm": 1e3 * max(0.0, float(np.max(r.q0[1] - r["y"]))),
+                "max_abs_dx_mm": 1e3 * s["max_abs_dx"],
+                "ee_max_error_mm": 1e3 * s["ee_max_error"],
+                "within_velocity_limits": "no" if s["joints_over_speed_limit"] else "yes",
+                "joints_over_speed_limit": " ".join(s["joints_over_speed_limit"]),
+            }
+        )
     return rows

@@ -5,8 +5,9 @@ wall time counts. ``python -c "import numpy, numba"``, the floor every command t
 pays, is timed just before each repetition of each command, so that a command's ratio to it
 holds on a machine whose load changes while the benchmark runs. The first run after install is
 timed with an empty numba cache (``NUMBA_CACHE_DIR`` set to a new folder for each repetition);
-every other command runs after an untimed warm-up, with the cache the installation uses. :func:`measure` returns plain data
-(JSON-ready), :func:`markdown` renders it as the README's speed table.
+every other command runs after an untimed warm-up, with the cache the installation uses.
+:func:`measure` returns plain data (JSON-ready), :func:`markdown` renders it as the README's speed
+table.
 """
 
 from __future__ import annotations
@@ -34,15 +35,25 @@ class Target:
     argv: tuple[str, ...]
     target_s: float | None = None
     target_mb: float | None = None
-    cold: bool = False          # an empty numba cache for each repetition
+    cold: bool = False  # an empty numba cache for each repetition
     reference_ratio: float | None = None  # target as a multiple of the numpy+numba import
 
 
 TARGETS = (
-    Target("compile", "first run after install (compile), `run --no-plots`",
-           ("run", PRESET, "--no-plots", "--out", "{out}"), 8.0, cold=True),
-    Target("run", "cached `run --no-plots`, whole process", ("run", PRESET, "--no-plots", "--out", "{out}"),
-           0.8, reference_ratio=1.5),
+    Target(
+        "compile",
+        "first run after install (compile), `run --no-plots`",
+        ("run", PRESET, "--no-plots", "--out", "{out}"),
+        8.0,
+        cold=True,
+    ),
+    Target(
+        "run",
+        "cached `run --no-plots`, whole process",
+        ("run", PRESET, "--no-plots", "--out", "{out}"),
+        0.8,
+        reference_ratio=1.5,
+    ),
     Target("run_figures", "cached `run` with its figure set", ("run", PRESET, "--out", "{out}"), 2.0),
     Target("list", "`list`", ("list",), 0.3),
     Target("help", "`--help`", ("--help",), 0.3),
@@ -61,9 +72,16 @@ def machine() -> dict:
         pass
     import numba
     import numpy
-    return {"cpu": cpu, "cores": os.cpu_count(), "load_average_1min": round(os.getloadavg()[0], 2),
-            "system": f"{platform.system()} {platform.release()}", "python": platform.python_version(),
-            "numpy": numpy.__version__, "numba": numba.__version__}
+
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "load_average_1min": round(os.getloadavg()[0], 2),
+        "system": f"{platform.system()} {platform.release()}",
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+    }
 
 
 def _folder_mb(path: Path) -> float:
@@ -72,8 +90,9 @@ def _folder_mb(path: Path) -> float:
 
 def _time(args: list[str], env: dict) -> float:
     t0 = time.perf_counter()
-    done = subprocess.run([sys.executable, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                          text=True)
+    done = subprocess.run(
+        [sys.executable, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
     elapsed = time.perf_counter() - t0
     if done.returncode not in (0, 1):  # 1: a run that ended early, still a timed command
         raise RuntimeError(f"{' '.join(args)} failed ({done.returncode}): {done.stderr.strip().splitlines()[-1:]}")
@@ -96,10 +115,19 @@ def time_target(target: Target, repeat: int, work: Path) -> dict:
             reference.append(before)
             megabytes = _folder_mb(out)
     median, ref = statistics.median(runs), statistics.median(reference)
-    return {"label": target.label, "argv": list(target.argv), "runs_s": runs, "median_s": median,
-            "reference_runs_s": reference, "reference_s": ref, "reference_ratio": median / ref,
-            "written_mb": megabytes, "target_s": target.target_s, "target_mb": target.target_mb,
-            "reference_ratio_target": target.reference_ratio}
+    return {
+        "label": target.label,
+        "argv": list(target.argv),
+        "runs_s": runs,
+        "median_s": median,
+        "reference_runs_s": reference,
+        "reference_s": ref,
+        "reference_ratio": median / ref,
+        "written_mb": megabytes,
+        "target_s": target.target_s,
+        "target_mb": target.target_mb,
+        "reference_ratio_target": target.reference_ratio,
+    }
 
 
 def measure(keys=None, repeat: int = 5, progress=print) -> dict:
@@ -107,18 +135,24 @@ def measure(keys=None, repeat: int = 5, progress=print) -> dict:
     chosen = [t for t in TARGETS if keys is None or t.key in keys]
     unknown = set(keys or ()) - {t.key for t in TARGETS}
     if unknown:
-        raise ValueError(f"--only: must name targets among {', '.join(t.key for t in TARGETS)}, "
-                         f"got {', '.join(sorted(unknown))}")
+        raise ValueError(
+            f"--only: must name targets among {', '.join(t.key for t in TARGETS)}, got {', '.join(sorted(unknown))}"
+        )
     result = {"machine": machine(), "repeat": repeat, "targets": {}}
     with tempfile.TemporaryDirectory(prefix="aerobalance-bench-") as tmp:
         for target in chosen:
             row = time_target(target, repeat, Path(tmp))
             result["targets"][target.key] = row
-            progress(f"{target.key}: {row['median_s']:.2f} s (median of {repeat}; the import alongside "
-                     f"{row['reference_s']:.2f} s), {row['written_mb']:.1f} MB")
+            progress(
+                f"{target.key}: {row['median_s']:.2f} s (median of {repeat}; the import alongside "
+                f"{row['reference_s']:.2f} s), {row['written_mb']:.1f} MB"
+            )
     every = [s for row in result["targets"].values() for s in row["reference_runs_s"]]
-    result["reference"] = {"label": 'python -c "import numpy, numba"', "runs_s": every,
-                           "median_s": statistics.median(every) if every else None}
+    result["reference"] = {
+        "label": 'python -c "import numpy, numba"',
+        "runs_s": every,
+        "median_s": statistics.median(every) if every else None,
+    }
     return result
 
 
@@ -135,12 +169,18 @@ def markdown(result: dict) -> str:
     """The measured table (Markdown) with the machine it was measured on."""
     m = result["machine"]
     ref = result["reference"]
-    lines = [f"Whole-process wall times, median of {result['repeat']} runs (`aerobalance bench --process`) on "
-             f"{m['cores']} cores of {m['cpu']} ({m['system']}, Python {m['python']}, numba {m['numba']}; "
-             f"1-min load {m['load_average_1min']:g} at the start). `{ref['label']}`, timed before each run "
-             f"of each command, takes {ref['median_s']:.2f} s (median).", "",
-             "| command | median (s) | × the import | written (MB) | target |", "|---|---|---|---|---|"]
+    lines = [
+        f"Whole-process wall times, median of {result['repeat']} runs (`aerobalance bench --process`) on "
+        f"{m['cores']} cores of {m['cpu']} ({m['system']}, Python {m['python']}, numba {m['numba']}; "
+        f"1-min load {m['load_average_1min']:g} at the start). `{ref['label']}`, timed before each run "
+        f"of each command, takes {ref['median_s']:.2f} s (median).",
+        "",
+        "| command | median (s) | × the import | written (MB) | target |",
+        "|---|---|---|---|---|",
+    ]
     for row in result["targets"].values():
-        lines.append(f"| {row['label']} | {row['median_s']:.2f} | {row['reference_ratio']:.2f} | "
-                     f"{row['written_mb']:.1f} | {_target_text(row)} |")
+        lines.append(
+            f"| {row['label']} | {row['median_s']:.2f} | {row['reference_ratio']:.2f} | "
+            f"{row['written_mb']:.1f} | {_target_text(row)} |"
+        )
     return "\n".join(lines) + "\n"

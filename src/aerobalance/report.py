@@ -55,11 +55,31 @@ def metrics_table(runs: StudyRuns, names, periods) -> Table:
         for p in periods:
             s = runs.summary(name, p)
             speed = max(s["max_joint_speed"].values())
-            rows.append([name, f"{p:g}", roll_cell(s["max_abs_roll_deg"]), s["max_abs_dx"] * 1e3, s["max_abs_dy"] * 1e3,
-                         s["ee_max_error"] * 1e3, speed,
-                         s["termination"] + (f" at {s['simulated_time']:.2f} s" if s["termination"] != "completed" else "")])
-    return Table(["preset", "T (s)", "max |roll| (°)", "max |Δx| (mm)", "max |Δy| (mm)", "EE max error (mm)",
-                  "max joint speed", "termination"], rows)
+            rows.append(
+                [
+                    name,
+                    f"{p:g}",
+                    roll_cell(s["max_abs_roll_deg"]),
+                    s["max_abs_dx"] * 1e3,
+                    s["max_abs_dy"] * 1e3,
+                    s["ee_max_error"] * 1e3,
+                    speed,
+                    s["termination"] + (f" at {s['simulated_time']:.2f} s" if s["termination"] != "completed" else ""),
+                ]
+            )
+    return Table(
+        [
+            "preset",
+            "T (s)",
+            "max |roll| (°)",
+            "max |Δx| (mm)",
+            "max |Δy| (mm)",
+            "EE max error (mm)",
+            "max joint speed",
+            "termination",
+        ],
+        rows,
+    )
 
 
 def _rel(path, out: Path) -> str:
@@ -82,6 +102,7 @@ def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]
     from .presets import preset
     from .simulate import simulate
     from .timeseries import write_parquet
+
     sections, sets = [], []
     for title, names in CHAPTERS:
         overlays, firsts = [], []
@@ -102,10 +123,14 @@ def run_chapters(runs: StudyRuns, out: Path, periods, progress) -> list[Section]
             path.parent.mkdir(parents=True, exist_ok=True)
             roll_overlay(results, path)
             overlays.append((_rel(path, out), f"roll of every chapter {title.split()[1]} preset, {p:g} s figure-eight"))
-        figures = [(_rel(run_dir / "uam.png", out), f"{name}, {periods[0]:g} s: the UAM at the end of the run")
-                   for name, run_dir in firsts]
-        text = ("Each run's folder under runs/ holds its time series (Parquet, float32; `aerobalance run "
-                "runs/<run>/scenario.toml` reruns it exactly), summary, scenario and the full figure set.")
+        figures = [
+            (_rel(run_dir / "uam.png", out), f"{name}, {periods[0]:g} s: the UAM at the end of the run")
+            for name, run_dir in firsts
+        ]
+        text = (
+            "Each run's folder under runs/ holds its time series (Parquet, float32; `aerobalance run "
+            "runs/<run>/scenario.toml` reruns it exactly), summary, scenario and the full figure set."
+        )
         sections.append(Section(title, text, [metrics_table(runs, names, periods)], overlays + figures))
     progress("figure sets")
     draw_sets(sets)
@@ -116,16 +141,30 @@ def rs_section(runs: StudyRuns, out: Path, progress) -> Section:
     """The study's r_s study (§2.2, R4) on the 19 s figure-eight."""
     from .plotting.studies import rs_figure
     from .studies import rs_study
+
     progress("r_s study")
     rows = rs_study(duration=19.0)
     runs.extra["rs"] = rows
     path = out / "figures" / "rs_study.png"
     rs_figure(rows, path)
-    table = Table(["r_s (m)", "max |roll| (°)", "max |Δx| (mm)", "slider range (mm)"],
-                  [[f"{r['r_s_m']:+.2f}", r["max_roll_deg"], r["max_dx_mm"],
-                    f"{r['slider_min_mm']:.1f} … {r['slider_max_mm']:.1f}"] for r in rows])
-    return Section("Chapter 2 — the r_s study (§2.2)", "The static sliding battery with its rail at body height r_s.",
-                   [table], [(_rel(path, out), "peak roll and drift against r_s")])
+    table = Table(
+        ["r_s (m)", "max |roll| (°)", "max |Δx| (mm)", "slider range (mm)"],
+        [
+            [
+                f"{r['r_s_m']:+.2f}",
+                r["max_roll_deg"],
+                r["max_dx_mm"],
+                f"{r['slider_min_mm']:.1f} … {r['slider_max_mm']:.1f}",
+            ]
+            for r in rows
+        ],
+    )
+    return Section(
+        "Chapter 2 — the r_s study (§2.2)",
+        "The static sliding battery with its rail at body height r_s.",
+        [table],
+        [(_rel(path, out), "peak roll and drift against r_s")],
+    )
 
 
 def workspace_section(runs: StudyRuns, out: Path, directions: int, progress) -> Section:
@@ -133,6 +172,7 @@ def workspace_section(runs: StudyRuns, out: Path, directions: int, progress) -> 
     from .plotting.workspace import workspace_figure
     from .presets import preset
     from .workspace import scan
+
     scans = {}
     for name in ("arm-on-slider", "dynamic-sliding-battery"):
         for speed in ("slow", "fast"):
@@ -141,12 +181,23 @@ def workspace_section(runs: StudyRuns, out: Path, directions: int, progress) -> 
     runs.extra["workspace"] = scans
     path = out / "figures" / "workspace.png"
     workspace_figure(list(scans.values()), path)
-    rows = [[n, sp, sc.area, sc.sector_area(0, 180), sc.sector_area(180, 360),
-             ", ".join(f"{k} ×{v}" for k, v in sc.counts().items())] for (n, sp), sc in scans.items()]
-    return Section("Chapter 3 — workspace (§3.4)",
-                   f"{directions} straight lines from the start point; each stops at the first limit.",
-                   [Table(["preset", "speed", "area (m²)", "upper (m²)", "lower (m²)", "stop causes"], rows)],
-                   [(_rel(path, out), "stop points by cause, enclosed outline, the UAM at its start")])
+    rows = [
+        [
+            n,
+            sp,
+            sc.area,
+            sc.sector_area(0, 180),
+            sc.sector_area(180, 360),
+            ", ".join(f"{k} ×{v}" for k, v in sc.counts().items()),
+        ]
+        for (n, sp), sc in scans.items()
+    ]
+    return Section(
+        "Chapter 3 — workspace (§3.4)",
+        f"{directions} straight lines from the start point; each stops at the first limit.",
+        [Table(["preset", "speed", "area (m²)", "upper (m²)", "lower (m²)", "stop causes"], rows)],
+        [(_rel(path, out), "stop points by cause, enclosed outline, the UAM at its start")],
+    )
 
 
 def pick_section(runs: StudyRuns, out: Path, progress) -> Section:
@@ -155,6 +206,7 @@ def pick_section(runs: StudyRuns, out: Path, progress) -> Section:
     from .plotting.payload import save_pick_figures
     from .presets import preset
     from .simulate import simulate
+
     results = []
     for config in PICK_CONFIGS:
         progress(f"pick {config}")
@@ -162,13 +214,35 @@ def pick_section(runs: StudyRuns, out: Path, progress) -> Section:
     runs.extra["pick"] = {c: r.summary for c, r in zip(PICK_CONFIGS, results)}
     paths = save_pick_figures(results, out / "figures")
     rows = pick_table(results)
-    keys = ["config", "termination", "lift_off_s", "max_roll_deg", "min_roll_deg", "altitude_loss_mm",
-            "max_abs_dx_mm", "within_velocity_limits"]
-    table = Table(["configuration", "termination", "lift-off (s)", "max roll (°)", "min roll (°)",
-                   "altitude loss (mm)", "max |Δx| (mm)", "within speed limits"],
-                  [[row[k] for k in keys] for row in rows])
-    return Section("Chapter 5 — payload picking (§5)", "0.5 kg payload on a 1000 N/m contact spring, grasped at 8.5 s.",
-                   [table], [(_rel(p, out), Path(p).stem) for p in paths])
+    keys = [
+        "config",
+        "termination",
+        "lift_off_s",
+        "max_roll_deg",
+        "min_roll_deg",
+        "altitude_loss_mm",
+        "max_abs_dx_mm",
+        "within_velocity_limits",
+    ]
+    table = Table(
+        [
+            "configuration",
+            "termination",
+            "lift-off (s)",
+            "max roll (°)",
+            "min roll (°)",
+            "altitude loss (mm)",
+            "max |Δx| (mm)",
+            "within speed limits",
+        ],
+        [[row[k] for k in keys] for row in rows],
+    )
+    return Section(
+        "Chapter 5 — payload picking (§5)",
+        "0.5 kg payload on a 1000 N/m contact spring, grasped at 8.5 s.",
+        [table],
+        [(_rel(p, out), Path(p).stem) for p in paths],
+    )
 
 
 def validation_section(out: Path, names, progress) -> Section:
@@ -177,40 +251,78 @@ def validation_section(out: Path, names, progress) -> Section:
     from .plotting.validation import overlay_figure
     from .presets import preset
     from .validation.replay import table_row, validate
+
     rows, figures = [], []
     for name in names:
         progress(f"validate {name}")
         result, rep = validate(preset(name, duration=10.0), timestep=5e-4)
         r = table_row(name, rep)
-        rows.append([name, r["run"], r["max_abs_droll"], r["droll_pct"], r["max_abs_dx"], r["max_abs_dy"],
-                     r["joint_tracking_error"],
-                     "pass" if r["passed"] else "FAIL"])
+        rows.append(
+            [
+                name,
+                r["run"],
+                r["max_abs_droll"],
+                r["droll_pct"],
+                r["max_abs_dx"],
+                r["max_abs_dy"],
+                r["joint_tracking_error"],
+                "pass" if r["passed"] else "FAIL",
+            ]
+        )
         if name in ("initial-2r", "reaction-wheel", "arm-on-slider"):
             path = out / "figures" / f"validation_{name}.png"
             save(overlay_figure(rep, result.q0, name), path)
             figures.append((_rel(path, out), f"{name}: ours against MuJoCo"))
-    text = ("MuJoCo (RK4, 0.5 ms) moves the whole system with the arm joints following our run (computed "
-            "torque) and the UAV under the same PID from MuJoCo's own state. Pass: difference ≤ max(2 % of "
-            "our peak, 1e-4 rad or m × Δt/1 ms). Tiny rolls (wheel, zero torque) are at the level of our "
-            "first-order scheme's error, which halves with Δt (docs/validation.md).")
-    return Section("Validation in MuJoCo", text,
-                   [Table(["preset", "run", "max |Δroll| (rad)", "Δroll (% of peak)", "max |Δx| (m)",
-                           "max |Δy| (m)", "joint tracking", "result"], rows)], figures)
+    text = (
+        "MuJoCo (RK4, 0.5 ms) moves the whole system with the arm joints following our run (computed "
+        "torque) and the UAV under the same PID from MuJoCo's own state. Pass: difference ≤ max(2 % of "
+        "our peak, 1e-4 rad or m × Δt/1 ms). Tiny rolls (wheel, zero torque) are at the level of our "
+        "first-order scheme's error, which halves with Δt (docs/validation.md)."
+    )
+    return Section(
+        "Validation in MuJoCo",
+        text,
+        [
+            Table(
+                [
+                    "preset",
+                    "run",
+                    "max |Δroll| (rad)",
+                    "Δroll (% of peak)",
+                    "max |Δx| (m)",
+                    "max |Δy| (m)",
+                    "joint tracking",
+                    "result",
+                ],
+                rows,
+            )
+        ],
+        figures,
+    )
 
 
 def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
     outcomes = evaluate_all(runs)
-    rows = [[claim.id, f"§{claim.section}", claim.text, o.measured, o.status, o.reason]
-            for claim, o in zip(CLAIMS, outcomes.values())]
-    return (Section("The study's claims", counts_sentence(outcomes) + ".",
-                    [Table(["claim", "study", "statement", "ours", "status", "reason"], rows)]),
-            counts(outcomes))
+    rows = [
+        [claim.id, f"§{claim.section}", claim.text, o.measured, o.status, o.reason]
+        for claim, o in zip(CLAIMS, outcomes.values())
+    ]
+    return (
+        Section(
+            "The study's claims",
+            counts_sentence(outcomes) + ".",
+            [Table(["claim", "study", "statement", "ours", "status", "reason"], rows)],
+        ),
+        counts(outcomes),
+    )
 
 
 def assumptions_section() -> Section:
-    return Section("Assumptions", "What the study does not give (docs/assumptions.md); all overridable in a "
-                   "scenario file.",
-                   [Table(["item", "default"], [list(a) for a in ASSUMPTIONS])])
+    return Section(
+        "Assumptions",
+        "What the study does not give (docs/assumptions.md); all overridable in a scenario file.",
+        [Table(["item", "default"], [list(a) for a in ASSUMPTIONS])],
+    )
 
 
 # --- rendering ------------------------------------------------------------------------------------
@@ -223,10 +335,15 @@ figure img{width:100%}figcaption{font-size:0.85em;color:#555}.reproduced{color:#
 
 
 def render_html(title: str, sections: list[Section], path: Path) -> None:
-    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-             f"<style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>"]
-    parts.append("<ul>" + "".join(f"<li><a href='#s{i}'>{html.escape(s.title)}</a></li>"
-                                  for i, s in enumerate(sections)) + "</ul>")
+    parts = [
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+        f"<style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>"
+    ]
+    parts.append(
+        "<ul>"
+        + "".join(f"<li><a href='#s{i}'>{html.escape(s.title)}</a></li>" for i, s in enumerate(sections))
+        + "</ul>"
+    )
     for i, s in enumerate(sections):
         parts.append(f"<h2 id='s{i}'>{html.escape(s.title)}</h2><p>{html.escape(s.text)}</p>")
         for t in s.tables:
@@ -239,8 +356,10 @@ def render_html(title: str, sections: list[Section], path: Path) -> None:
                 parts.append("<tr>" + "".join(cells) + "</tr>")
             parts.append("</table>")
         for src, caption in s.figures:
-            parts.append(f"<figure><img src='{html.escape(src)}' alt='{html.escape(caption)}'>"
-                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+            parts.append(
+                f"<figure><img src='{html.escape(src)}' alt='{html.escape(caption)}'>"
+                f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+            )
     parts.append("</body></html>")
     path.write_text("\n".join(parts))
 
@@ -265,8 +384,9 @@ def render_markdown(title: str, sections: list[Section], path: Path) -> None:
 _FIGURES_ON_PAGE = ("uam", "roll", "translation", "joints", "joint_velocities", "controls", "moments", "wheel")
 
 
-def configuration_pages(docs_dir, names=None, runs: StudyRuns | None = None, figures: bool = True,
-                        write: bool = True) -> dict[Path, str]:
+def configuration_pages(
+    docs_dir, names=None, runs: StudyRuns | None = None, figures: bool = True, write: bool = True
+) -> dict[Path, str]:
     """One documentation page per preset (model, laws, metrics, figures): docs/configurations/.
 
     ``runs`` caches the runs (a fresh :class:`StudyRuns` by default); ``figures`` redraws each
@@ -276,6 +396,7 @@ def configuration_pages(docs_dir, names=None, runs: StudyRuns | None = None, fig
     from .model import model_description
     from .presets import preset, preset_names
     from .simulate import simulate
+
     docs = Path(docs_dir)
     runs = runs if runs is not None else StudyRuns()
     pages = {}
@@ -288,18 +409,32 @@ def configuration_pages(docs_dir, names=None, runs: StudyRuns | None = None, fig
         else:
             paths = sorted(fig_dir.glob("*.png"))
         model = model_description(scenario.model)
-        lines = [f"# {name}", "", scenario.description, "",
-                 f"Preset: `aerobalance run {name} --duration 19` (or `--duration 10`). "
-                 f"Solver: {scenario.solver.method}. Laws: "
-                 + (", ".join(f"`{law.kind}`" for law in scenario.laws) or "none (end-effector rows only)") + ".",
-                 "", "Body sets ([design: the body sets](../design.md#the-body-sets)): "
-                 + "; ".join(f"{k} = {', '.join(getattr(scenario.bodies, k))}" for k in ("cog", "torque", "zrt")) + ".",
-                 "", "## Model", "", "| body | parent | joint | coordinate | mass (kg) | inertia (kg·m²) | CoG (m) |",
-                 "|---|---|---|---|---|---|---|", f"| {scenario.model.base.name} | — | base | x, y, roll | "
-                 f"{scenario.model.base.mass} | {scenario.model.base.inertia} | (0, 0) |"]
+        lines = [
+            f"# {name}",
+            "",
+            scenario.description,
+            "",
+            f"Preset: `aerobalance run {name} --duration 19` (or `--duration 10`). "
+            f"Solver: {scenario.solver.method}. Laws: "
+            + (", ".join(f"`{law.kind}`" for law in scenario.laws) or "none (end-effector rows only)")
+            + ".",
+            "",
+            "Body sets ([design: the body sets](../design.md#the-body-sets)): "
+            + "; ".join(f"{k} = {', '.join(getattr(scenario.bodies, k))}" for k in ("cog", "torque", "zrt"))
+            + ".",
+            "",
+            "## Model",
+            "",
+            "| body | parent | joint | coordinate | mass (kg) | inertia (kg·m²) | CoG (m) |",
+            "|---|---|---|---|---|---|---|",
+            f"| {scenario.model.base.name} | — | base | x, y, roll | "
+            f"{scenario.model.base.mass} | {scenario.model.base.inertia} | (0, 0) |",
+        ]
         for bname, b in model["bodies"].items():
-            lines.append(f"| {bname} | {b['parent']} | {b['joint']['type']} | {b['joint'].get('name', '—')} | "
-                         f"{b['mass']:.4g} | {b['inertia']:.4g} | ({b['com'][0]:.4g}, {b['com'][1]:.4g}) |")
+            lines.append(
+                f"| {bname} | {b['parent']} | {b['joint']['type']} | {b['joint'].get('name', '—')} | "
+                f"{b['mass']:.4g} | {b['inertia']:.4g} | ({b['com'][0]:.4g}, {b['com'][1]:.4g}) |"
+            )
         lines += ["", "## Results (both figure-eights)", ""] + markdown_table(metrics_table(runs, [name], PERIODS))
         lines += ["## Figures (19 s figure-eight)", ""]
         order = {stem: i for i, stem in enumerate(_FIGURES_ON_PAGE)}
@@ -329,6 +464,7 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     Returns the claim counts and wall time.
     """
     from tqdm import tqdm
+
     out = Path(out_dir)
     if (out / "runs").exists():
         shutil.rmtree(out / "runs")
@@ -337,6 +473,7 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     directions = 12 if quick else 60
     from .payload import PICK_CONFIGS
     from .presets import preset_names
+
     validated = ["initial-2r", "sliding-battery", "reaction-wheel", "arm-on-slider"] if quick else preset_names()
     total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 2 + 4 + len(PICK_CONFIGS) + len(validated)
     bar = tqdm(total=total, disable=not show_progress, unit="run", desc="reproduce")
@@ -348,21 +485,40 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     t0 = time.perf_counter()
     runs = StudyRuns()
     chapters = run_chapters(runs, out, periods, progress)
-    studies = [rs_section(runs, out, progress), workspace_section(runs, out, directions, progress),
-               pick_section(runs, out, progress), validation_section(out, validated, progress)]
+    studies = [
+        rs_section(runs, out, progress),
+        workspace_section(runs, out, directions, progress),
+        pick_section(runs, out, progress),
+        validation_section(out, validated, progress),
+    ]
     bar.close()
-    intro = Section("About this report", (
-        "Every experiment of the study, rerun on the built-in defaults with aerobalance's compiled "
-        "simulator and checked against MuJoCo. The study's text gives only ratios and orderings (its "
-        "figures, with the absolute values, are not available), and no arm dimensions, masses, start "
-        "angles or trajectory sizes: what we assumed is listed at the end, and every claim below says "
-        "whether our runs reproduce it and, where not, why. "
-        + ("This is the --quick set (10 s figure-eights, 12 workspace directions, 4 validations)."
-           if quick else "")))
+    intro = Section(
+        "About this report",
+        (
+            "Every experiment of the study, rerun on the built-in defaults with aerobalance's compiled "
+            "simulator and checked against MuJoCo. The study's text gives only ratios and orderings (its "
+            "figures, with the absolute values, are not available), and no arm dimensions, masses, start "
+            "angles or trajectory sizes: what we assumed is listed at the end, and every claim below says "
+            "whether our runs reproduce it and, where not, why. "
+            + ("This is the --quick set (10 s figure-eights, 12 workspace directions, 4 validations)." if quick else "")
+        ),
+    )
     claims, counts = claims_section(runs)
-    sections = [intro, claims, chapters[0], studies[0], chapters[1], studies[1], chapters[2], studies[2], studies[3],
-                assumptions_section()]
-    title = f"aerobalance {__version__}: reproduction of Giunchi (2023), Dynamic balancing methods for aerial manipulators"
+    sections = [
+        intro,
+        claims,
+        chapters[0],
+        studies[0],
+        chapters[1],
+        studies[1],
+        chapters[2],
+        studies[2],
+        studies[3],
+        assumptions_section(),
+    ]
+    title = (
+        f"aerobalance {__version__}: reproduction of Giunchi (2023), Dynamic balancing methods for aerial manipulators"
+    )
     render_html(title, sections, out / "index.html")
     render_markdown(title, sections, out / "summary.md")
     info = {"claims": counts, "wall_time_s": time.perf_counter() - t0, "quick": quick}

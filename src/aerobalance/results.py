@@ -53,11 +53,20 @@ class Result:
     summary: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
-    def from_log(cls, scenario: Scenario, q0: np.ndarray, data: np.ndarray, cause: str, detail_index: int,
-                 cond: float, dynamics: bool = True) -> Result:
+    def from_log(
+        cls,
+        scenario: Scenario,
+        q0: np.ndarray,
+        data: np.ndarray,
+        cause: str,
+        detail_index: int,
+        cond: float,
+        dynamics: bool = True,
+    ) -> Result:
         """The result of a kernel log (:func:`aerobalance.kernel.run_k`); ``dynamics=False``: the
         run skipped inverse dynamics, so its reaction and torque metrics are None."""
         from .kernel import column_stats_k
+
         index = log_index(scenario.model)
         cols = {k: data[:, i] for k, i in index.items()}
         names = scenario.model.joint_names
@@ -154,16 +163,20 @@ class Result:
         """A one-line summary for the terminal."""
         s = self.summary
         speeds = ", ".join(f"{j} {v:.2f}" for j, v in s["max_joint_speed"].items())
-        return (f"{s['scenario']}: {s['termination']}{' (' + s['termination_detail'] + ')' if s['termination_detail'] else ''}"
-                f" at t={s['simulated_time']:.3f} s | max|roll| {s['max_abs_roll_deg']:.4g} deg"
-                f" | max|dx| {s['max_abs_dx'] * 1e3:.3g} mm | max|dy| {s['max_abs_dy'] * 1e3:.3g} mm"
-                f" | ee err max {s['ee_max_error'] * 1e3:.3g} mm | max speed {speeds}")
+        detail = f" ({s['termination_detail']})" if s["termination_detail"] else ""
+        return (
+            f"{s['scenario']}: {s['termination']}{detail}"
+            f" at t={s['simulated_time']:.3f} s | max|roll| {s['max_abs_roll_deg']:.4g} deg"
+            f" | max|dx| {s['max_abs_dx'] * 1e3:.3g} mm | max|dy| {s['max_abs_dy'] * 1e3:.3g} mm"
+            f" | ee err max {s['ee_max_error'] * 1e3:.3g} mm | max speed {speeds}"
+        )
 
     # --- output -----------------------------------------------------------------------------------
     def save(self, out_dir: str | Path, formats: Sequence[str] = ("csv",)) -> Path:
         """Write timeseries.(csv|npz|parquet|mat), scenario.toml, model.json and, last, summary.json
         (the marker of a complete run; strict JSON, see :func:`aerobalance.outputs.strict_json`)."""
         from .outputs import strict_json
+
         out = Path(out_dir)
         check_formats(formats)
         out.mkdir(parents=True, exist_ok=True)
@@ -176,12 +189,14 @@ class Result:
     def plot(self, out_dir: str | Path | None = None) -> list[Figure] | list[Path]:
         """The study's figure set (see :mod:`aerobalance.plotting`); returns the figures or paths."""
         from . import plotting
+
         return plotting.figure_set(self, out_dir)
 
 
 def log_index(model: Model) -> dict[str, int]:
     """Result column name → column of the kernel log, in the order the columns are presented."""
     from .kernel import COLUMNS, NCOL
+
     n = model.n_joints
     raw = {name: i for i, name in enumerate(COLUMNS)}
     index = {k: raw[k] for k in ("t", "x", "y", "roll")}

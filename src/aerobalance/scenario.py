@@ -158,7 +158,9 @@ class Scenario:
         if self.solver.damping < 0:
             raise field_error("solver.damping", ">= 0", self.solver.damping)
         if self.solver.weights and (len(self.solver.weights) != self.model.n_joints or min(self.solver.weights) <= 0):
-            raise field_error("solver.weights", f"{self.model.n_joints} positive numbers (one per joint)", self.solver.weights)
+            raise field_error(
+                "solver.weights", f"{self.model.n_joints} positive numbers (one per joint)", self.solver.weights
+            )
         points = [p.name for p in self.model.points]
         if self.ee_point not in points:
             raise field_error("ee_point", f"one of {points}", self.ee_point)
@@ -195,16 +197,24 @@ class Scenario:
 
     # --- TOML ---------------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"name": self.name, "description": self.description, "dt": self.dt, "scheme": self.scheme,
-             "tracking_gain": self.tracking_gain, "ee_point": self.ee_point}
+        d: dict[str, Any] = {
+            "name": self.name,
+            "description": self.description,
+            "dt": self.dt,
+            "scheme": self.scheme,
+            "tracking_gain": self.tracking_gain,
+            "ee_point": self.ee_point,
+        }
         if self.duration is not None:
             d["duration"] = self.duration
         d["model"] = model_to_dict(self.model)
         d["laws"] = [law.to_dict() for law in self.laws]
         d["trajectory"] = self.trajectory.to_dict()
-        d["controller"] = {"feedforward": self.controller.feedforward,
-                           "altitude": dataclasses.asdict(self.controller.altitude),
-                           "roll": dataclasses.asdict(self.controller.roll)}
+        d["controller"] = {
+            "feedforward": self.controller.feedforward,
+            "altitude": dataclasses.asdict(self.controller.altitude),
+            "roll": dataclasses.asdict(self.controller.roll),
+        }
         d["solver"] = {**dataclasses.asdict(self.solver), "weights": list(self.solver.weights)}
         d["start"] = {"ee": list(self.start.ee), "guess": dict(self.start.guess), "fixed": dict(self.start.fixed)}
         d["stops"] = {k: v for k, v in dataclasses.asdict(self.stops).items() if v is not None}
@@ -224,8 +234,24 @@ class Scenario:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
 
-_SCENARIO_KEYS = {"name", "description", "dt", "duration", "scheme", "tracking_gain", "ee_point", "model", "laws",
-                  "trajectory", "controller", "solver", "start", "stops", "bodies", "payload"}
+_SCENARIO_KEYS = {
+    "name",
+    "description",
+    "dt",
+    "duration",
+    "scheme",
+    "tracking_gain",
+    "ee_point",
+    "model",
+    "laws",
+    "trajectory",
+    "controller",
+    "solver",
+    "start",
+    "stops",
+    "bodies",
+    "payload",
+}
 
 
 def scenario_from_dict(d: dict[str, Any]) -> Scenario:
@@ -237,14 +263,19 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     ctrl = d.get("controller", {})
     check_keys("controller", ctrl, {"altitude", "roll", "feedforward"})
     controller = Controller(
-        altitude=dataclass_from_dict(PID, ctrl.get("altitude", dataclasses.asdict(Controller.altitude)), "controller.altitude"),
+        altitude=dataclass_from_dict(
+            PID, ctrl.get("altitude", dataclasses.asdict(Controller.altitude)), "controller.altitude"
+        ),
         roll=dataclass_from_dict(PID, ctrl.get("roll", dataclasses.asdict(Controller.roll)), "controller.roll"),
-        feedforward=ctrl.get("feedforward", True))
+        feedforward=ctrl.get("feedforward", True),
+    )
     start_d = d.get("start", {})
     check_keys("start", start_d, {"ee", "guess", "fixed"})
-    start = Start(ee=tuple(start_d.get("ee", Start.ee)),
-                  guess=tuple(start_d.get("guess", {}).items()),
-                  fixed=tuple(start_d.get("fixed", {}).items()))
+    start = Start(
+        ee=tuple(start_d.get("ee", Start.ee)),
+        guess=tuple(start_d.get("guess", {}).items()),
+        fixed=tuple(start_d.get("fixed", {}).items()),
+    )
     laws = d.get("laws", [])
     if not isinstance(laws, list):
         raise field_error("laws", "an array of tables [[laws]]", laws)
@@ -318,5 +349,3 @@ class SetTable:
         if names not in self.keys:
             self.keys.append(names)
         return self.keys.index(names)
-
-

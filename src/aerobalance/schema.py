@@ -31,9 +31,9 @@ from pathlib import Path
 from .model.core import field_error
 
 LOG_BUDGET_BYTES = 2 * 1024**3  # the largest time-series log one run may allocate (float64 cells)
-MAX_FILE_BYTES = 1024**2        # a scenario or sweep file is a few kB; a larger one is not one
-MAX_NESTING = 32                # TOML tables and arrays nested deeper than this are not a scenario
-MAX_BODIES = 64                 # a planar aerial manipulator has a handful (model checks are O(n²))
+MAX_FILE_BYTES = 1024**2  # a scenario or sweep file is a few kB; a larger one is not one
+MAX_NESTING = 32  # TOML tables and arrays nested deeper than this are not a scenario
+MAX_BODIES = 64  # a planar aerial manipulator has a handful (model checks are O(n²))
 NAME = re.compile(r"[A-Za-z0-9_.+\-]{1,64}")
 
 
@@ -143,8 +143,12 @@ class Field:
             raise field_error(path, "a finite number", value)
         # the violated bound alone, in the style of the model's own checks ('>= 0', '> 0')
         if self.low is not None and (value <= self.low if self.open_low else value < self.low):
-            raise field_error(path, f"{'>' if self.open_low else '>='} {_num(self.low)}"
-                              + (f" {self.unit}" if self.unit and self.low != 0 else ""), value)
+            raise field_error(
+                path,
+                f"{'>' if self.open_low else '>='} {_num(self.low)}"
+                + (f" {self.unit}" if self.unit and self.low != 0 else ""),
+                value,
+            )
         if self.high is not None and value > self.high:
             raise field_error(path, f"<= {_num(self.high)}{' ' + self.unit if self.unit else ''}", value)
 
@@ -166,7 +170,7 @@ class Each:
 class Plugins:
     """A plug-in table (``[trajectory]``) or array of them (``[[laws]]``): ``type`` picks the entry."""
 
-    registry: str          # 'laws' or 'trajectory'
+    registry: str  # 'laws' or 'trajectory'
     array: bool = False
     max_items: int = 16
 
@@ -179,20 +183,22 @@ def _pos(unit, high, doc):
     return Field("number", unit, 0.0, high, open_low=True, doc=doc)
 
 
-LENGTH = 100.0     # m: no planar UAM part or offset is longer
-MASS = 1e7         # kg
-INERTIA = 1e7      # kg·m²
-GAIN = 1e6         # SI gains; a stiffer loop than this is not a controller of a UAV
-TIME = 1e5         # s: a day of flight
-ANGLE = 20.0       # rad: a constant joint rotation beyond ±2π·3 is a typo
+LENGTH = 100.0  # m: no planar UAM part or offset is longer
+MASS = 1e7  # kg
+INERTIA = 1e7  # kg·m²
+GAIN = 1e6  # SI gains; a stiffer loop than this is not a controller of a UAV
+TIME = 1e5  # s: a day of flight
+ANGLE = 20.0  # rad: a constant joint rotation beyond ±2π·3 is a typo
 
 
 def _pid(loop: str, units: str) -> dict:
     # sign free: a negative gain is a (destabilising) controller a sweep may explore; the run
     # then ends with its cause (crash, non-finite)
     kp, kd, ki = units.split(",")
-    return {name: Field("number", unit, -GAIN, GAIN, doc=f"{what} gain of the {loop} loop")
-            for name, unit, what in (("kp", kp, "proportional"), ("kd", kd, "derivative"), ("ki", ki, "integral"))}
+    return {
+        name: Field("number", unit, -GAIN, GAIN, doc=f"{what} gain of the {loop} loop")
+        for name, unit, what in (("kp", kp, "proportional"), ("kd", kd, "derivative"), ("ki", ki, "integral"))
+    }
 
 
 _JOINT = {
@@ -220,17 +226,23 @@ SCENARIO: dict = {
             "mass": _pos("kg", MASS, "UAV mass"),
             "inertia": _pos("kg·m²", INERTIA, "UAV inertia about its CoG"),
         },
-        "bodies": Each({
-            "parent": Field("name", doc="parent body (the UAV's name for the base)"),
-            "mass": _nonneg("kg", MASS, "body mass"),
-            "inertia": _nonneg("kg·m²", INERTIA, "inertia about the body's CoG"),
-            "com": Field("pair", "m", -LENGTH, LENGTH, doc="CoG in the body frame"),
-            "joint": _JOINT,
-        }, what="body name"),
-        "points": Each({
-            "body": Field("name", doc="the body the point is fixed on"),
-            "position": Field("pair", "m", -LENGTH, LENGTH, doc="point in the body frame"),
-        }, what="point name"),
+        "bodies": Each(
+            {
+                "parent": Field("name", doc="parent body (the UAV's name for the base)"),
+                "mass": _nonneg("kg", MASS, "body mass"),
+                "inertia": _nonneg("kg·m²", INERTIA, "inertia about the body's CoG"),
+                "com": Field("pair", "m", -LENGTH, LENGTH, doc="CoG in the body frame"),
+                "joint": _JOINT,
+            },
+            what="body name",
+        ),
+        "points": Each(
+            {
+                "body": Field("name", doc="the body the point is fixed on"),
+                "position": Field("pair", "m", -LENGTH, LENGTH, doc="point in the body frame"),
+            },
+            what="point name",
+        ),
     },
     "laws": Plugins("laws", array=True),
     "trajectory": Plugins("trajectory"),
@@ -240,8 +252,9 @@ SCENARIO: dict = {
         "feedforward": Field("bool", doc="add the hover thrust M g to U1"),
     },
     "solver": {
-        "method": Field("choice", choices=("exact", "weighted-min-norm", "damped-least-squares"),
-                        doc="how the task stack is solved"),
+        "method": Field(
+            "choice", choices=("exact", "weighted-min-norm", "damped-least-squares"), doc="how the task stack is solved"
+        ),
         "damping": _nonneg("row units", GAIN, "λ of damped least squares"),
         "weights": Field("numbers", "", 1e-6, 1e6, doc="diagonal of W, one per joint (empty: identity)"),
         "nullspace_gain": _nonneg("1/s", GAIN, "k₀ of the CoG-offset secondary objective (0: off)"),
@@ -253,8 +266,9 @@ SCENARIO: dict = {
     },
     "stops": {
         "crash_drop": _pos("m", 1e3, "altitude lost that counts as a crash"),
-        "condition_limit": Field("number", "", 1.0, 1e100,
-                                 doc="condition number of the task matrix that stops the run (singular)"),
+        "condition_limit": Field(
+            "number", "", 1.0, 1e100, doc="condition number of the task matrix that stops the run (singular)"
+        ),
         "joint_limits": Field("bool", doc="stop at the model's joint position limits"),
         "velocity_limits": Field("bool", doc="stop at the model's joint velocity limits"),
         "uav_translation": _pos("m", 1e3, "horizontal UAV travel that stops the run (absent: off)"),
@@ -278,8 +292,10 @@ SCENARIO: dict = {
 # dataclass field of every registered law and trajectory is here)
 PLUGINS: dict[str, dict[str, dict[str, Field]]] = {
     "laws": {
-        "static-slider": {"joint": Field("name", doc="the slider's joint"),
-                          "payload": Field("bool", doc="also balance a held payload's vertical load")},
+        "static-slider": {
+            "joint": Field("name", doc="the slider's joint"),
+            "payload": Field("bool", doc="also balance a held payload's vertical load"),
+        },
         "static-pendulum": {"joint": Field("name", doc="the pendulum's joint")},
         "counterweight-arm": {
             "bodies": Field("names", max_items=8, doc="the counterweight bodies"),
@@ -384,10 +400,13 @@ SWEEP: dict = {
 SWEEP_PARAMETER: dict = {
     "path": Field("string", max_length=200, doc="dotted path of a base scenario field, e.g. controller.roll.kp"),
     # the lower bound (>= 1) is the sweep's own check, which says why (the range is empty)
-    "range": {"num": Field("integer", "", None, MAX_RUNS,
-                           doc="number (>= 1) of evenly spaced values from start to stop")},
-    "random": {"n": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of uniform samples in [low, high)"),
-               "seed": Field("integer", "", 0, 2**63 - 1, doc="random seed (default 0)")},
+    "range": {
+        "num": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of evenly spaced values from start to stop")
+    },
+    "random": {
+        "n": Field("integer", "", None, MAX_RUNS, doc="number (>= 1) of uniform samples in [low, high)"),
+        "seed": Field("integer", "", 0, 2**63 - 1, doc="random seed (default 0)"),
+    },
 }
 
 
@@ -424,24 +443,32 @@ def _at_least_one_step(scenario) -> None:
 
 def _step_budget(scenario) -> None:
     from .layout import NCOL
+
     dt, duration = scenario.dt, scenario.run_duration
     max_steps = LOG_BUDGET_BYTES // (8 * (NCOL + 4 * scenario.model.n_joints)) - 1
     if duration / dt > max_steps:
-        raise field_error("duration", f"<= {max_steps * dt:.6g} s at dt = {dt:g} s (a run's log is capped at "
-                          f"{LOG_BUDGET_BYTES / 1024**3:g} GiB, {max_steps} steps of this model)", duration)
+        raise field_error(
+            "duration",
+            f"<= {max_steps * dt:.6g} s at dt = {dt:g} s (a run's log is capped at "
+            f"{LOG_BUDGET_BYTES / 1024**3:g} GiB, {max_steps} steps of this model)",
+            duration,
+        )
 
 
-_step_budget.__doc__ = (f"The run's log, 8 bytes × (steps + 1) × (the kernel's columns + 4 per joint), is at most "
-                        f"{LOG_BUDGET_BYTES / 1024**3:g} GiB (a longer run or a smaller `dt` is refused "
-                        "before it starts).")
+_step_budget.__doc__ = (
+    f"The run's log, 8 bytes × (steps + 1) × (the kernel's columns + 4 per joint), is at most "
+    f"{LOG_BUDGET_BYTES / 1024**3:g} GiB (a longer run or a smaller `dt` is refused "
+    "before it starts)."
+)
 
 
 def _weight_with_payload(scenario) -> None:
     """`model.gravity > 0` with a `[payload]` or a law that balances one (they divide by g)."""
     if scenario.payload is not None or any(getattr(law, "payload", False) for law in scenario.laws):
         if not scenario.model.gravity > 0:
-            raise field_error("model.gravity", "> 0 with a payload (its load and free height divide by g)",
-                              scenario.model.gravity)
+            raise field_error(
+                "model.gravity", "> 0 with a payload (its load and free height divide by g)", scenario.model.gravity
+            )
         if scenario.payload is not None:
             scenario.model.point(scenario.payload.point)  # names the field if missing
 
@@ -469,9 +496,11 @@ def _law_sets_have_mass(scenario) -> None:
     rows are zero: the start has no solution and the task stack is exactly singular)."""
     model, sets = scenario.model, scenario.bodies
     kinds = {law.kind for law in scenario.laws}
-    for key, needs in (("cog", kinds - {"zero-reaction-torque"}),
-                       ("torque", kinds & {"dynamic-slider", "reaction-wheel"}),
-                       ("zrt", kinds & {"zero-reaction-torque"})):
+    for key, needs in (
+        ("cog", kinds - {"zero-reaction-torque"}),
+        ("torque", kinds & {"dynamic-slider", "reaction-wheel"}),
+        ("zrt", kinds & {"zero-reaction-torque"}),
+    ):
         names = getattr(sets, key)
         if needs and not sum(model.body(b).mass for b in names if b != model.base.name) > 0:
             raise field_error(f"bodies.{key}", f"bodies of total mass > 0 for {', '.join(sorted(needs))}", list(names))
@@ -482,8 +511,9 @@ def _nullspace_set_mass(scenario) -> None:
     model = scenario.model
     if scenario.solver.nullspace_gain != 0:
         if not sum(model.body(b).mass for b in scenario.bodies.cog if b != model.base.name) > 0:
-            raise field_error("solver.nullspace_gain", "0 when the bodies.cog set has no mass",
-                              scenario.solver.nullspace_gain)
+            raise field_error(
+                "solver.nullspace_gain", "0 when the bodies.cog set has no mass", scenario.solver.nullspace_gain
+            )
 
 
 def _fixed_start_within_limits(scenario) -> None:
@@ -494,8 +524,16 @@ def _fixed_start_within_limits(scenario) -> None:
             raise field_error(f"start.fixed.{name}", f"within the joint's position_limits {list(limits)}", value)
 
 
-RELATIONS = (_at_least_one_step, _step_budget, _weight_with_payload, _one_law_per_joint, _dynamic_slider_mass,
-             _law_sets_have_mass, _nullspace_set_mass, _fixed_start_within_limits)
+RELATIONS = (
+    _at_least_one_step,
+    _step_budget,
+    _weight_with_payload,
+    _one_law_per_joint,
+    _dynamic_slider_mass,
+    _law_sets_have_mass,
+    _nullspace_set_mass,
+    _fixed_start_within_limits,
+)
 
 
 def check_relations(scenario) -> None:
@@ -600,8 +638,9 @@ def markdown() -> str:
 
 
 def _rows(items) -> list[str]:
-    return [f"| `{path}` | {f.allowed().replace('|', chr(92) + '|')} | {f.unit or '–'} | {f.doc} |"
-            for path, f in items]
+    return [
+        f"| `{path}` | {f.allowed().replace('|', chr(92) + '|')} | {f.unit or '–'} | {f.doc} |" for path, f in items
+    ]
 
 
 def fields_missing(parts: dict[str, type]) -> list[str]:
@@ -611,6 +650,7 @@ def fields_missing(parts: dict[str, type]) -> list[str]:
     ``from_dict``/``validate``."""
     from .balancing import BUILTIN as LAWS
     from .trajectories.registry import BUILTIN as TRAJECTORIES
+
     missing = []
     for prefix, cls in parts.items():
         node = SCENARIO
@@ -623,6 +663,3 @@ def fields_missing(parts: dict[str, type]) -> list[str]:
                 if f.name not in PLUGINS[registry].get(kind, {}):
                     missing.append(f"{registry}.{kind}.{f.name}")
     return missing
-
-
-

@@ -30,7 +30,6 @@ from .run_data import law_tables
 from .scenario import Scenario, SetTable
 from .trajectories import Trajectory
 
-
 # what one kernel run returns: (log rows, cause code, detail (joint index or -1), condition number)
 KernelRun = tuple[np.ndarray, int, int, float]
 
@@ -57,8 +56,22 @@ class CompiledScenario:
 
     def kernel_args(self) -> tuple:
         """The arguments of :func:`aerobalance.kernel.run_k` before ``out`` (and ``plugins``)."""
-        return (self.cm, self.law_i, self.law_f, self.sets, self.ipar, self.par, self.winv, self.qlo, self.qhi,
-                self.vlim, self.traj_pos, self.traj_vel, self.qb0, self.qm0)
+        return (
+            self.cm,
+            self.law_i,
+            self.law_f,
+            self.sets,
+            self.ipar,
+            self.par,
+            self.winv,
+            self.qlo,
+            self.qhi,
+            self.vlim,
+            self.traj_pos,
+            self.traj_vel,
+            self.qb0,
+            self.qm0,
+        )
 
 
 def solve_start(scenario: Scenario) -> np.ndarray:
@@ -112,8 +125,10 @@ def solve_start(scenario: Scenario) -> np.ndarray:
     sol = least_squares(residuals, x0, jac=jacobian, xtol=1e-15, ftol=1e-15, gtol=1e-15, method=method)
     worst = np.abs(sol.fun).max()
     if worst > 1e-9:
-        raise ModelError(f"start: no balanced start reaches ee = {tuple(ee)} m (residual {worst:.2e}); "
-                         "change start.ee, start.guess or start.fixed")
+        raise ModelError(
+            f"start: no balanced start reaches ee = {tuple(ee)} m (residual {worst:.2e}); "
+            "change start.ee, start.guess or start.fixed"
+        )
     return full(sol.x)
 
 
@@ -125,8 +140,9 @@ def _sampled(trajectory: Trajectory, dt: float, n_steps: int) -> tuple[np.ndarra
     return pos, vel
 
 
-def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
-                     inverse_dynamics: bool = True) -> CompiledScenario:
+def compile_scenario(
+    scenario: Scenario, q0: np.ndarray | None = None, inverse_dynamics: bool = True
+) -> CompiledScenario:
     """Compile a scenario into the kernel's arrays (the trajectory sampled on the time grid).
 
     ``inverse_dynamics=False`` skips the joint torques and reaction wrenches where no law reads
@@ -147,8 +163,10 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
     masks = np.array([body_mask(model, names) for names in sets.keys], np.int64).reshape(-1, model.n_bodies)
     n_rows = 2 + sum(type(law).n_rows for law in scenario.laws)
     if scenario.solver.method == "exact" and n_rows != model.n_joints:
-        raise ModelError(f"solver.method: 'exact' needs as many task rows as joints ({model.n_joints}), "
-                         f"got {n_rows}; use 'weighted-min-norm' or 'damped-least-squares'")
+        raise ModelError(
+            f"solver.method: 'exact' needs as many task rows as joints ({model.n_joints}), "
+            f"got {n_rows}; use 'weighted-min-norm' or 'damped-least-squares'"
+        )
     if n_rows > model.n_joints:
         raise ModelError(f"laws: {n_rows} task rows for {model.n_joints} joints; remove a law")
 
@@ -193,7 +211,8 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
         ipar[L.I_GRASP_STEP] = int(round(pay.grasp_time / scenario.dt))
         par[L.P_PAY_MASS] = pay.mass
         par[L.P_PAY_K] = pay.stiffness
-        # free height: the payload rests in equilibrium at the desired grasp point (study §5.1; docs/equations.md, "Payload")
+        # free height: the payload rests in equilibrium at the desired grasp point (study §5.1;
+        # docs/equations.md, "Payload")
         y_grasp = ee0[1] + offset[min(ipar[L.I_GRASP_STEP], n_steps), 1]
         par[L.P_PAY_YS] = y_grasp + pay.mass * model.gravity / pay.stiffness
     weights = np.asarray(scenario.solver.weights or np.ones(model.n_joints), float)
@@ -205,8 +224,23 @@ def compile_scenario(scenario: Scenario, q0: np.ndarray | None = None,
             lo[i], hi[i] = body.joint.position_limits
         if body.joint.velocity_limit:
             vlim[i] = body.joint.velocity_limit
-    return CompiledScenario(cm, law_i, law_f, masks, ipar, par, 1.0 / weights, lo, hi, vlim,
-                            ee0 + offset, vel, q0[:3].copy(), q0[3:].copy(), plugin_tables(plugins(), MAX_PLUGINS))
+    return CompiledScenario(
+        cm,
+        law_i,
+        law_f,
+        masks,
+        ipar,
+        par,
+        1.0 / weights,
+        lo,
+        hi,
+        vlim,
+        ee0 + offset,
+        vel,
+        q0[:3].copy(),
+        q0[3:].copy(),
+        plugin_tables(plugins(), MAX_PLUGINS),
+    )
 
 
 def log_shape(cs: CompiledScenario) -> tuple[int, int]:
@@ -221,7 +255,7 @@ def run_compiled(cs: CompiledScenario, out: np.ndarray | None = None) -> KernelR
     across the runs of a sweep; a new one by default. The returned log is a view into it.
     """
     rows, cols = log_shape(cs)
-    out = np.zeros((rows, cols)) if out is None else out[:rows * cols].reshape(rows, cols)
+    out = np.zeros((rows, cols)) if out is None else out[: rows * cols].reshape(rows, cols)
     logged, cause, detail, cond = K.run_k(*cs.kernel_args(), out, cs.plugins)  # type: ignore[call-arg]
     return out[:logged], cause, detail, cond
 
@@ -267,8 +301,12 @@ class Runner:
         ``summary``): the benchmark times the stages there.
     """
 
-    def __init__(self, inverse_dynamics: bool = True, start: Callable[[Scenario], np.ndarray] | None = None,
-                 lap: Callable[[str], None] | None = None):
+    def __init__(
+        self,
+        inverse_dynamics: bool = True,
+        start: Callable[[Scenario], np.ndarray] | None = None,
+        lap: Callable[[str], None] | None = None,
+    ):
         self.inverse_dynamics = inverse_dynamics
         self.start = start or solve_start
         self.lap = lap or _no_lap
@@ -309,8 +347,14 @@ class Runner:
             self._log = np.empty(size)
         return self.summarize(scenario, q0, self.run(cs, self._log)).summary
 
-    def runs(self, compiled: list[CompiledScenario], parallel: bool = False, chunk: int = 0,
-             progress: bool | None = False, keep: Callable[[KernelRun], Any] | None = None) -> list:
+    def runs(
+        self,
+        compiled: list[CompiledScenario],
+        parallel: bool = False,
+        chunk: int = 0,
+        progress: bool | None = False,
+        keep: Callable[[KernelRun], Any] | None = None,
+    ) -> list:
         """Run many compiled scenarios: one after the other, or ``chunk`` at a time in one parallel
         call (:func:`run_batch`; 0: 8 per core); the same numbers either way.
 
@@ -318,16 +362,18 @@ class Runner:
         memory (a workspace scan keeps the last row); ``progress`` shows a bar (None: on a terminal).
         """
         from tqdm import tqdm
+
         keep = keep or (lambda run: run)
         if parallel:
             chunk = chunk or 8 * (os.cpu_count() or 1)
         else:
             chunk = 1
         out = []
-        with tqdm(total=len(compiled), unit="run", leave=False,
-                  disable=None if progress is None else not progress) as bar:
+        with tqdm(
+            total=len(compiled), unit="run", leave=False, disable=None if progress is None else not progress
+        ) as bar:
             for lo in range(0, len(compiled), chunk):
-                group = compiled[lo:lo + chunk]
+                group = compiled[lo : lo + chunk]
                 done = run_batch(group) if parallel else [run_compiled(cs) for cs in group]
                 out += [keep(run) for run in done]
                 self.lap("kernel")

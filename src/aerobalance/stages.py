@@ -22,13 +22,52 @@ import numpy as np
 from .balancing.dispatch import law_after_dynamics, law_after_solve, law_rows
 from .dynamics import rnea_k, set_reaction_k
 from .jit import stage
-from .kinematics import (body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k,
-                         set_cog_k)
-from .layout import (COL, COMPLETED, CRASH, EE_ERROR, I_DYNAMICS, I_EE_BODY, I_GRASP_STEP, I_JOINT_LIMITS,
-                     I_NS_SET, I_PAY_ON, I_REPORT_SET, I_SOLVER, I_SYMPLECTIC, I_VEL_LIMITS, JOINT_LIMIT, LAW_ROWS,
-                     NCOL, NONFINITE, P_COND, P_CRASH, P_CRASH_ROLL, P_DAMPING, P_DT, P_EE_ERR, P_EE_LX, P_EE_LY, P_FF_MASS, P_KDR,
-                     P_KDY, P_KIR, P_KIY, P_KPR, P_KPY, P_NS_GAIN, P_PAY_K, P_PAY_MASS, P_PAY_YS, P_TRACK_GAIN,
-                     P_UAV_X, SINGULAR, UAV_TRANSLATION, VELOCITY_LIMIT, S)
+from .kinematics import body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k, set_cog_k
+from .layout import (
+    COL,
+    COMPLETED,
+    CRASH,
+    EE_ERROR,
+    I_DYNAMICS,
+    I_EE_BODY,
+    I_GRASP_STEP,
+    I_JOINT_LIMITS,
+    I_NS_SET,
+    I_PAY_ON,
+    I_REPORT_SET,
+    I_SOLVER,
+    I_SYMPLECTIC,
+    I_VEL_LIMITS,
+    JOINT_LIMIT,
+    LAW_ROWS,
+    NCOL,
+    NONFINITE,
+    P_COND,
+    P_CRASH,
+    P_CRASH_ROLL,
+    P_DAMPING,
+    P_DT,
+    P_EE_ERR,
+    P_EE_LX,
+    P_EE_LY,
+    P_FF_MASS,
+    P_KDR,
+    P_KDY,
+    P_KIR,
+    P_KIY,
+    P_KPR,
+    P_KPY,
+    P_NS_GAIN,
+    P_PAY_K,
+    P_PAY_MASS,
+    P_PAY_YS,
+    P_TRACK_GAIN,
+    P_UAV_X,
+    SINGULAR,
+    UAV_TRANSLATION,
+    VELOCITY_LIMIT,
+    S,
+)
 from .linalg import add_row, solve_stack_k
 
 
@@ -52,7 +91,7 @@ def kinematics(k, cm, d):
         for j in range(n):
             d.X[i, j] = d.Hbinv[i, 0] * d.Hm[0, j] + d.Hbinv[i, 1] * d.Hm[1, j] + d.Hbinv[i, 2] * d.Hm[2, j]
         d.yv[i] = d.Hbinv[i, 0] * d.L[0] + d.Hbinv[i, 1] * d.L[1] + d.Hbinv[i, 2] * d.L[2]
-    body_point_k(d.cs, d.p, d.ipar[I_EE_BODY], d.par[P_EE_LX:P_EE_LY + 1], d.ee)
+    body_point_k(d.cs, d.p, d.ipar[I_EE_BODY], d.par[P_EE_LX : P_EE_LY + 1], d.ee)
     point_jacobian_k(cm, d.cs, d.p, d.ipar[I_EE_BODY], d.ee[0], d.ee[1], d.Je, np.int64(0))
 
 
@@ -96,10 +135,30 @@ def task_rows(k, cm, d, plugin_rows):
     ee, qb = d.ee, d.qb
     # row indices as int64, not literals: a literal argument compiles a callee once more
     r = np.int64(0)
-    add_row(d.A, d.b, r, 1.0, 0.0, -(ee[1] - qb[1]), d.Je[0, 0],
-            d.traj_vel[k, 0] + kp * (d.traj_pos[k, 0] - ee[0]), d.X, d.yv)
-    add_row(d.A, d.b, r + 1, 0.0, 1.0, ee[0] - qb[0], d.Je[0, 1],
-            d.traj_vel[k, 1] + kp * (d.traj_pos[k, 1] - ee[1]), d.X, d.yv)
+    add_row(
+        d.A,
+        d.b,
+        r,
+        1.0,
+        0.0,
+        -(ee[1] - qb[1]),
+        d.Je[0, 0],
+        d.traj_vel[k, 0] + kp * (d.traj_pos[k, 0] - ee[0]),
+        d.X,
+        d.yv,
+    )
+    add_row(
+        d.A,
+        d.b,
+        r + 1,
+        0.0,
+        1.0,
+        ee[0] - qb[0],
+        d.Je[0, 1],
+        d.traj_vel[k, 1] + kp * (d.traj_pos[k, 1] - ee[1]),
+        d.X,
+        d.yv,
+    )
     r += 2
     d.s[S.saturated] = 0.0
     for t in range(d.law_i.shape[0]):
@@ -119,8 +178,7 @@ def task_rows(k, cm, d, plugin_rows):
 def solve(k, cm, d):
     """Solve the stack for q̇_k (exact, weighted minimum norm or damped least squares; study §4.1;
     docs/equations.md, "Task stack"); returns COMPLETED, or SINGULAR / NONFINITE to stop."""
-    cond = solve_stack_k(d.A, d.b, d.ipar[I_SOLVER], d.par[P_DAMPING], d.winv, d.q0, d.qd, d.B, d.Binv,
-                         d.work, d.tmp)
+    cond = solve_stack_k(d.A, d.b, d.ipar[I_SOLVER], d.par[P_DAMPING], d.winv, d.q0, d.qd, d.B, d.Binv, d.work, d.tmp)
     d.s[S.cond] = cond
     finite = True
     for j in range(cm.n_joints):
@@ -168,8 +226,7 @@ def controller(k, cm, d):
     ey = qb[1] - d.s[S.y0]
     d.s[S.ey] = ey
     d.s[S.U1_cmd] = par[P_FF_MASS] * cm.gravity - par[P_KPY] * ey - par[P_KDY] * vb[1] - par[P_KIY] * d.s[S.iy]
-    d.s[S.U2_cmd] = (-par[P_KPR] * (qb[2] - d.s[S.roll_ref]) - par[P_KDR] * vb[2]
-                     - par[P_KIR] * d.s[S.iphi])
+    d.s[S.U2_cmd] = -par[P_KPR] * (qb[2] - d.s[S.roll_ref]) - par[P_KDR] * vb[2] - par[P_KIR] * d.s[S.iphi]
 
 
 @stage

@@ -68,13 +68,20 @@ def rs_study(values=None, duration: float = 19.0, name: str = "sliding-battery")
     for rec in records:
         m = rec["metrics"]
         ended = m["termination"]
-        row = {"r_s_m": rec["values"][RS_PATH], "duration_s": float(duration),
-               "termination": ended if ended == "completed" else (
-                   f"{ended}: {rec['error']}" if rec["error"] else f"{ended} at {m['simulated_time']:.2f} s"),
-               "max_roll_deg": m["max_abs_roll_deg"], "max_dx_mm": 1e3 * m["max_abs_dx"],
-               "max_dy_mm": 1e3 * m["max_abs_dy"], "ee_max_error_mm": 1e3 * m["ee_max_error"],
-               "slider_min_mm": 1e3 * m["joint_range.qc[0]"], "slider_max_mm": 1e3 * m["joint_range.qc[1]"],
-               "mechanism_max_speed": m["max_joint_speed.qc"]}
+        row = {
+            "r_s_m": rec["values"][RS_PATH],
+            "duration_s": float(duration),
+            "termination": ended
+            if ended == "completed"
+            else (f"{ended}: {rec['error']}" if rec["error"] else f"{ended} at {m['simulated_time']:.2f} s"),
+            "max_roll_deg": m["max_abs_roll_deg"],
+            "max_dx_mm": 1e3 * m["max_abs_dx"],
+            "max_dy_mm": 1e3 * m["max_abs_dy"],
+            "ee_max_error_mm": 1e3 * m["ee_max_error"],
+            "slider_min_mm": 1e3 * m["joint_range.qc[0]"],
+            "slider_max_mm": 1e3 * m["joint_range.qc[1]"],
+            "mechanism_max_speed": m["max_joint_speed.qc"],
+        }
         row["roll_ratio_prev"] = ratio(rows[-1]["max_roll_deg"], row["max_roll_deg"]) if rows else float("nan")
         rows.append(row)
     return rows

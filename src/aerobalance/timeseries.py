@@ -33,6 +33,7 @@ def _rows_text(table: np.ndarray) -> bytes:
     """The rows of a 2-D float table as CSV text, each value its shortest exact form."""
     if np.isfinite(table).all():
         import orjson
+
         text = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)  # b"[[a,b],[c,d]]"
         return text[2:-2].replace(b"],[", b"\r\n") + b"\r\n"
     pattern = ",".join(["%r"] * table.shape[1])
@@ -59,9 +60,15 @@ def write_parquet(columns: dict[str, np.ndarray], path, dtype=np.float64) -> Pat
     """
     import pyarrow as pa
     import pyarrow.parquet as pq
+
     path = Path(path)
-    pq.write_table(pa.table({k: np.asarray(v, dtype) for k, v in columns.items()}), path, compression="zstd",
-                   use_dictionary=False, use_byte_stream_split=True)
+    pq.write_table(
+        pa.table({k: np.asarray(v, dtype) for k, v in columns.items()}),
+        path,
+        compression="zstd",
+        use_dictionary=False,
+        use_byte_stream_split=True,
+    )
     return path
 
 
@@ -73,6 +80,7 @@ def write_npz(columns: dict[str, np.ndarray], path) -> Path:
 
 def write_mat(columns: dict[str, np.ndarray], path) -> Path:
     from scipy.io import savemat
+
     path = Path(path)
     savemat(path, {k.replace("-", "_"): v for k, v in columns.items()})
     return path
@@ -96,6 +104,7 @@ def read(path) -> dict[str, np.ndarray]:
             return {k: z[k] for k in z.files}
     if path.suffix == ".parquet":
         import pyarrow.parquet as pq
+
         table = pq.read_table(path)
         return {k: table[k].to_numpy() for k in table.column_names}
     with open(path) as fh:

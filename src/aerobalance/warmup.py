@@ -27,9 +27,12 @@ def targets() -> dict:
 
     out = {"simulation loop": lambda: simulate(scenario())}
     if importlib.util.find_spec("mujoco") is not None:
+
         def replay():
             from .validation.replay import validate
+
             validate(scenario())
+
         out["MuJoCo replay"] = replay
     return out
 

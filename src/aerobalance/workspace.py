@@ -31,17 +31,19 @@ from .simulate import Runner, compile_scenario, solve_start
 from .trajectories.line import PROFILES, Line
 
 UAV_TRANSLATION = 0.02  # m, study §3.4
-EE_ERROR = 0.01         # m, ASSUMPTION (beyond the study; its ref. [26] uses one, value not found)
-MAX_TIME = 30.0         # s; the slowest study line stops within ≈ 7 s
-HORIZON = 10.0          # s; lines run this long first, only those still going run to max_time
+EE_ERROR = 0.01  # m, ASSUMPTION (beyond the study; its ref. [26] uses one, value not found)
+MAX_TIME = 30.0  # s; the slowest study line stops within ≈ 7 s
+HORIZON = 10.0  # s; lines run this long first, only those still going run to max_time
 COL_T, COL_X, COL_EE_X, COL_EE_Y = (K.COLUMNS.index(c) for c in ("t", "x", "ee_x", "ee_y"))
 
 
-def workspace_stops(scenario: Scenario, ee_error: float | None = EE_ERROR,
-                    uav_translation: float | None = UAV_TRANSLATION) -> Stops:
+def workspace_stops(
+    scenario: Scenario, ee_error: float | None = EE_ERROR, uav_translation: float | None = UAV_TRANSLATION
+) -> Stops:
     """The scenario's stops with the workspace criteria of study §3.4 switched on."""
-    return replace(scenario.stops, joint_limits=True, velocity_limits=True,
-                   uav_translation=uav_translation, ee_error=ee_error)
+    return replace(
+        scenario.stops, joint_limits=True, velocity_limits=True, uav_translation=uav_translation, ee_error=ee_error
+    )
 
 
 @dataclass(frozen=True)
@@ -149,9 +151,16 @@ def _profile(speed, max_time) -> tuple[str, Line]:
     return speed, Line(time=max_time, **PROFILES[speed])
 
 
-def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float = MAX_TIME,
-         stops: Stops | None = None, parallel: bool = True, progress: bool | None = None,
-         chunk: int = 0) -> Scan:
+def scan(
+    scenario: Scenario,
+    directions: int = 60,
+    speed="slow",
+    max_time: float = MAX_TIME,
+    stops: Stops | None = None,
+    parallel: bool = True,
+    progress: bool | None = None,
+    chunk: int = 0,
+) -> Scan:
     """Scan the workspace of a scenario with straight lines in ``directions`` directions.
 
     Parameters
@@ -212,12 +221,30 @@ def scan(scenario: Scenario, directions: int = 60, speed="slow", max_time: float
             row = np.zeros(K.NCOL)
             row[[COL_X, COL_EE_X, COL_EE_Y]] = cs.qb0[0], cs.traj_pos[0, 0], cs.traj_pos[0, 1]
         t = float(row[COL_T])
-        lines.append(LineStop(a, float(row[COL_EE_X]), float(row[COL_EE_Y]), t, K.CAUSES[cause],
-                              names[detail] if 0 <= detail < len(names) else "",
-                              float(profile.distance(t)[0]), float(row[COL_X] - q0[0]), float(cond)))
+        lines.append(
+            LineStop(
+                a,
+                float(row[COL_EE_X]),
+                float(row[COL_EE_Y]),
+                t,
+                K.CAUSES[cause],
+                names[detail] if 0 <= detail < len(names) else "",
+                float(profile.distance(t)[0]),
+                float(row[COL_X] - q0[0]),
+                float(cond),
+            )
+        )
     ee0 = compiled[0].traj_pos[0]
-    return Scan(scenario.name, label, (float(ee0[0]), float(ee0[1])), tuple(lines), scenario.model,
-                tuple(float(v) for v in q0), profile, base.stops)
+    return Scan(
+        scenario.name,
+        label,
+        (float(ee0[0]), float(ee0[1])),
+        tuple(lines),
+        scenario.model,
+        tuple(float(v) for v in q0),
+        profile,
+        base.stops,
+    )
 
 
 def compile_lines(base: Scenario, angles, q0) -> list:
@@ -244,5 +271,4 @@ def _last_row(run):
     return (data[-1].copy() if len(data) else None, cause, detail, cond)
 
 
-__all__ = ["scan", "Scan", "LineStop", "polygon_area", "workspace_stops", "UAV_TRANSLATION", "EE_ERROR",
-           "MAX_TIME"]
+__all__ = ["scan", "Scan", "LineStop", "polygon_area", "workspace_stops", "UAV_TRANSLATION", "EE_ERROR", "MAX_TIME"]

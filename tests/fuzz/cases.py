@@ -48,10 +48,19 @@ from aerobalance.kernel import CAUSES
 
 # one preset per family: no law, static slider, pendulum, counterweight arm, wheel, dynamic
 # slider, zero torque on the slider (3R, weighted), null space, payload picking
-PRESETS = ("initial-2r", "sliding-battery", "pendulum", "dual-arm-xy", "reaction-wheel", "dynamic-sliding-battery",
-           "arm-on-slider-3r", "initial-3r-nullspace", "pick/sliding-battery")
-RUN_SECONDS = 0.02   # every case runs 20 steps of 1 ms: the campaign is about input, not dynamics
-TIME_BOX = 30.0      # s; a case longer than this is a hang
+PRESETS = (
+    "initial-2r",
+    "sliding-battery",
+    "pendulum",
+    "dual-arm-xy",
+    "reaction-wheel",
+    "dynamic-sliding-battery",
+    "arm-on-slider-3r",
+    "initial-3r-nullspace",
+    "pick/sliding-battery",
+)
+RUN_SECONDS = 0.02  # every case runs 20 steps of 1 ms: the campaign is about input, not dynamics
+TIME_BOX = 30.0  # s; a case longer than this is a hang
 # one line that names the field it is about ("aerobalance run: error: solver.method: ...", or
 # "argument --duration: must be ...") or the file that is missing
 CLEAR = re.compile(r"^aerobalance run: error: (argument )?[\w.\[\]<>/-]+: |does not exist")
@@ -98,9 +107,9 @@ class Case:
 
     preset: str
     text: bytes
-    argv: list = field(default_factory=list)   # extra args; '{out}' is replaced by the output path
-    out_kind: str = "fresh"                     # fresh, earlier-run, file, under-file, other-files, none
-    invalid: bool = False                       # invalid by construction: must be refused
+    argv: list = field(default_factory=list)  # extra args; '{out}' is replaced by the output path
+    out_kind: str = "fresh"  # fresh, earlier-run, file, under-file, other-files, none
+    invalid: bool = False  # invalid by construction: must be refused
     what: str = ""
 
 
@@ -120,7 +129,7 @@ def _number_swaps(value):
 
 
 def _overlaps(path, touched) -> bool:
-    return any(path[:len(t)] == t or t[:len(path)] == path for t in touched)
+    return any(path[: len(t)] == t or t[: len(path)] == path for t in touched)
 
 
 def _mutation(d, touched=()):
@@ -131,29 +140,45 @@ def _mutation(d, touched=()):
     def for_leaf(item):
         path, value = item
         name = ".".join(map(str, path))
-        options = [st.just((path, _DELETE, None, f"deleted {name}")),
-                   st.just((path, [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]], True,
-                            f"deeply nested array at {name}"))]
+        options = [
+            st.just((path, _DELETE, None, f"deleted {name}")),
+            st.just(
+                (
+                    path,
+                    [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]],
+                    True,
+                    f"deeply nested array at {name}",
+                )
+            ),
+        ]
         if isinstance(value, bool):
             options += [st.sampled_from([1, "yes", 0.5]).map(lambda v: (path, v, True, f"{name}: {v!r} for a boolean"))]
         elif isinstance(value, (int, float)):
             options += [_number_swaps(value).map(lambda t: (path, *t[:2], f"{name}: {t[2]}"))]
         elif isinstance(value, str):
-            options += [st.sampled_from([42, 1.5, True, ["x"]]).map(
-                            lambda v: (path, v, True, f"{name}: {v!r} for a string")),
-                        st.sampled_from(["", "no-such-name", "a" * 5000, "x\ny", "../../x", "/tmp/abs"]).map(
-                            lambda v: (path, v, None, f"{name}: string {v[:12]!r}"))]
+            options += [
+                st.sampled_from([42, 1.5, True, ["x"]]).map(lambda v: (path, v, True, f"{name}: {v!r} for a string")),
+                st.sampled_from(["", "no-such-name", "a" * 5000, "x\ny", "../../x", "/tmp/abs"]).map(
+                    lambda v: (path, v, None, f"{name}: string {v[:12]!r}")
+                ),
+            ]
         elif isinstance(value, list):
             if value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-                options += [st.just((path, value + [0.1], True, f"{name}: one number too many")),
-                            st.just((path, [str(v) for v in value], True, f"{name}: strings for numbers")),
-                            st.just((path, [], None, f"{name}: empty"))]
+                options += [
+                    st.just((path, value + [0.1], True, f"{name}: one number too many")),
+                    st.just((path, [str(v) for v in value], True, f"{name}: strings for numbers")),
+                    st.just((path, [], None, f"{name}: empty")),
+                ]
             else:
-                options += [st.just((path, value * 2000, None, f"{name}: repeated 2000 times")),
-                            st.just((path, "x", True, f"{name}: a string for an array"))]
+                options += [
+                    st.just((path, value * 2000, None, f"{name}: repeated 2000 times")),
+                    st.just((path, "x", True, f"{name}: a string for an array")),
+                ]
         elif isinstance(value, dict):
-            options += [st.just((path + ("no_such_key",), 1.0, True, f"unknown key in {name}")),
-                        st.just((path, 3.0, True, f"a number for table {name}"))]
+            options += [
+                st.just((path + ("no_such_key",), 1.0, True, f"unknown key in {name}")),
+                st.just((path, 3.0, True, f"a number for table {name}")),
+            ]
         return st.one_of(options)
 
     return st.sampled_from(items).flatmap(for_leaf)
@@ -207,8 +232,11 @@ def scenario_cases(draw) -> Case:
 @st.composite
 def cli_cases(draw) -> Case:
     """A valid scenario file with bad or good CLI arguments."""
-    case = draw(scenario_cases()) if draw(st.booleans()) else Case(
-        "initial-2r", tomli_w.dumps(base_dict("initial-2r")).encode(), what="initial-2r")
+    case = (
+        draw(scenario_cases())
+        if draw(st.booleans())
+        else Case("initial-2r", tomli_w.dumps(base_dict("initial-2r")).encode(), what="initial-2r")
+    )
     duration = draw(st.sampled_from([None, "0.01", "0.03", "0", "-1", "nan", "inf", "1e9", "1e-9", "abc", "1e5"]))
     fmt = draw(st.sampled_from([None, "csv", "npz", "csv,npz", "xyz", "", ",", "mat"]))
     out_kind = draw(st.sampled_from(["fresh"] * 4 + ["earlier-run", "file", "under-file", "other-files", "none"]))
@@ -230,6 +258,7 @@ def cli_cases(draw) -> Case:
 def _field_at(path, d):
     """The schema Field of a concrete path of scenario dict d (None if it has none)."""
     from aerobalance import schema
+
     node, keys, i = schema.SCENARIO, list(path), 0
     while i < len(keys) and not isinstance(node, schema.Field):
         if isinstance(node, dict):
@@ -263,12 +292,18 @@ def boundary_cases(duration: float = 0.2):
             spec = _field_at(path[:-1] if isinstance(path[-1], int) else path, base)
             if spec is None or spec.kind not in ("number", "pair", "numbers", "name-numbers"):
                 continue
-            for bound in sorted({spec.low, spec.high, -spec.high if spec.high else None,
-                                 (spec.low or 0.0) + 1e-9} - {None}):
+            for bound in sorted(
+                {spec.low, spec.high, -spec.high if spec.high else None, (spec.low or 0.0) + 1e-9} - {None}
+            ):
                 d = copy.deepcopy(base)
                 _set(d, path, bound)
-                yield Case(preset, tomli_w.dumps(d).encode(), ["--format", "npz"], invalid=None,
-                           what=f"{preset}: {'.'.join(map(str, path))} = {bound:g}")
+                yield Case(
+                    preset,
+                    tomli_w.dumps(d).encode(),
+                    ["--format", "npz"],
+                    invalid=None,
+                    what=f"{preset}: {'.'.join(map(str, path))} = {bound:g}",
+                )
 
 
 # --- running and classifying a case -----------------------------------------------------------------

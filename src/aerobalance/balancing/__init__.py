@@ -11,6 +11,22 @@ from .static_pendulum import StaticPendulum
 from .static_slider import StaticSlider
 from .zero_reaction_torque import ZeroReactionTorque
 
-__all__ = ["BUILTIN", "BalancingLaw", "CounterweightArm", "DynamicSlider", "ReactionWheel", "StaticPendulum",
-           "StaticSlider", "ZeroReactionTorque", "cog_offset", "gravity_moment", "law_code", "law_from_dict",
-           "law_hook", "law_hook_after", "register_law", "registry", "slots"]
+__all__ = [
+    "BUILTIN",
+    "BalancingLaw",
+    "CounterweightArm",
+    "DynamicSlider",
+    "ReactionWheel",
+    "StaticPendulum",
+    "StaticSlider",
+    "ZeroReactionTorque",
+    "cog_offset",
+    "gravity_moment",
+    "law_code",
+    "law_from_dict",
+    "law_hook",
+    "law_hook_after",
+    "register_law",
+    "registry",
+    "slots",
+]

@@ -63,8 +63,9 @@ def slots(params: type[NamedTuple]) -> Any:
         else:
             raise TypeError(f"{params.__qualname__}.{name}: a law parameter is int or float, not {kind}")
     if LAW_ROWS + 1 + ints > LAW_INT_SLOTS or floats > LAW_FLOAT_SLOTS:
-        raise TypeError(f"{params.__qualname__}: at most {LAW_INT_SLOTS - LAW_ROWS - 1} int and "
-                        f"{LAW_FLOAT_SLOTS} float parameters")
+        raise TypeError(
+            f"{params.__qualname__}: at most {LAW_INT_SLOTS - LAW_ROWS - 1} int and {LAW_FLOAT_SLOTS} float parameters"
+        )
     # a named tuple type made from the record's fields at run time (mypy wants literal names)
     return cast(Any, namedtuple)(f"{params.__name__}Slots", params._fields)(*index)
 

@@ -18,9 +18,9 @@ VARIANTS = {"x": 1, "xy": 2}
 
 
 class Params(NamedTuple):
-    cw_set: int       # the counterweight arm's bodies
-    cog_set: int      # the arm's bodies
-    variant: int      # 1: x only (y held); 2: x and y
+    cw_set: int  # the counterweight arm's bodies
+    cog_set: int  # the arm's bodies
+    variant: int  # 1: x only (y held); 2: x and y
 
 
 P = slots(Params)
@@ -89,7 +89,9 @@ class CounterweightArm(BalancingLaw):
             raise field_error("laws.counterweight-arm.variant", "'x' or 'xy'", self.variant)
         for b in self.bodies:
             if b not in [x.name for x in model.bodies]:
-                raise field_error("laws.counterweight-arm.bodies", f"names of bodies {[x.name for x in model.bodies]}", b)
+                raise field_error(
+                    "laws.counterweight-arm.bodies", f"names of bodies {[x.name for x in model.bodies]}", b
+                )
         if sum(model.body(b).mass for b in self.bodies) <= 0:
             raise field_error("laws.counterweight-arm.bodies", "bodies with total mass > 0", self.bodies)
 

@@ -6,12 +6,7 @@ Do not edit: the compiled dispatch of each law hook by kernel code (the table in
 
 from ..jit import stage
 from ..layout import LAW_CODE
-from . import static_slider
-from . import static_pendulum
-from . import counterweight_arm
-from . import reaction_wheel
-from . import dynamic_slider
-from . import zero_reaction_torque
+from . import counterweight_arm, dynamic_slider, reaction_wheel, static_pendulum, static_slider, zero_reaction_torque
 
 N_BUILTIN = 6
 

@@ -14,12 +14,12 @@ from .geometry import REACTING, joint_rate_row, slider_geometry, slider_target, 
 
 
 class Params(NamedTuple):
-    joint: int        # the slider's joint index
-    torque_set: int   # the bodies whose reaction moment it cancels
-    mass: float       # kg, m_c
-    r_s: float        # m, the battery's height in the UAV frame (< 0: stable)
-    x0: float         # m, the battery's body-x offset at q = 0
-    sign: float       # +1 derived; −1 the study's printed form
+    joint: int  # the slider's joint index
+    torque_set: int  # the bodies whose reaction moment it cancels
+    mass: float  # kg, m_c
+    r_s: float  # m, the battery's height in the UAV frame (< 0: stable)
+    x0: float  # m, the battery's body-x offset at q = 0
+    sign: float  # +1 derived; −1 the study's printed form
 
 
 P = slots(Params)
@@ -63,7 +63,9 @@ class DynamicSlider(BalancingLaw):
         body = self.joint_of(model, self.joint, ("prismatic",), "laws.dynamic-slider")
         _, r_s = slider_geometry(body, "laws.dynamic-slider")
         if r_s == 0:
-            raise field_error(f"model.bodies.{body.name}.joint.origin[1]", "!= 0 (r_s = 0 is singular; < 0 is stable)", r_s)
+            raise field_error(
+                f"model.bodies.{body.name}.joint.origin[1]", "!= 0 (r_s = 0 is singular; < 0 is stable)", r_s
+            )
         if self.sign not in (1.0, -1.0):
             raise field_error("laws.dynamic-slider.sign", "1 or -1", self.sign)
 

@@ -12,7 +12,7 @@ import warnings
 from functools import lru_cache
 
 import numpy as np
-from numba import njit, types, typeof
+from numba import njit, typeof, types
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from ..model.compiled import CompiledModel
@@ -28,24 +28,52 @@ def _sample_model() -> CompiledModel:
 
 
 _INT_FIELDS = {"ipar", "sets", "law_i", "all_but_base", "full"}
-_NDIM = {**dict.fromkeys(("sets", "traj_pos", "traj_vel", "law_i", "law_f", "law_state", "cs", "p", "c", "Jt", "Hb",
-                          "Hm", "Hbinv", "X", "Hbs", "Hms", "A", "B", "Binv", "work", "wrench", "acc", "fext",
-                          "fpt"), 2),
-         **dict.fromkeys(("Jc", "Je", "law_hb", "law_hm"), 3)}
+_NDIM = {
+    **dict.fromkeys(
+        (
+            "sets",
+            "traj_pos",
+            "traj_vel",
+            "law_i",
+            "law_f",
+            "law_state",
+            "cs",
+            "p",
+            "c",
+            "Jt",
+            "Hb",
+            "Hm",
+            "Hbinv",
+            "X",
+            "Hbs",
+            "Hms",
+            "A",
+            "B",
+            "Binv",
+            "work",
+            "wrench",
+            "acc",
+            "fext",
+            "fpt",
+        ),
+        2,
+    ),
+    **dict.fromkeys(("Jc", "Je", "law_hb", "law_hm"), 3),
+}
 
 
 def _sample_data() -> Data:
     """A Data with the loop's field types (dtype and rank; sizes do not enter a signature)."""
-    return Data(*(np.zeros((1,) * _NDIM.get(name, 1), np.int64 if name in _INT_FIELDS else float)
-                  for name in Data._fields))
+    return Data(
+        *(np.zeros((1,) * _NDIM.get(name, 1), np.int64 if name in _INT_FIELDS else float) for name in Data._fields)
+    )
 
 
 @lru_cache(maxsize=1)
 def signatures():
     """(rows, after) numba signatures: ``rows(k, cm, d, t, r)`` and ``after(k, cm, d, t)``."""
     cm, d = typeof(_sample_model()), typeof(_sample_data())
-    return (types.void(types.int64, cm, d, types.int64, types.int64),
-            types.void(types.int64, cm, d, types.int64))
+    return (types.void(types.int64, cm, d, types.int64, types.int64), types.void(types.int64, cm, d, types.int64))
 
 
 def law_hook(fn):

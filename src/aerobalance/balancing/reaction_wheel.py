@@ -13,9 +13,9 @@ from .geometry import REACTING, gravity_moment, joint_rate_row, store_reaction_m
 
 
 class Params(NamedTuple):
-    joint: int        # the wheel's joint index
-    torque_set: int   # the bodies whose reaction moment it cancels
-    inertia: float    # kg·m², I_RW
+    joint: int  # the wheel's joint index
+    torque_set: int  # the bodies whose reaction moment it cancels
+    inertia: float  # kg·m², I_RW
 
 
 P = slots(Params)

@@ -22,8 +22,14 @@ from .static_pendulum import StaticPendulum
 from .static_slider import StaticSlider
 from .zero_reaction_torque import ZeroReactionTorque
 
-BUILTIN: tuple[type[BalancingLaw], ...] = (StaticSlider, StaticPendulum, CounterweightArm, ReactionWheel,
-                                          DynamicSlider, ZeroReactionTorque)
+BUILTIN: tuple[type[BalancingLaw], ...] = (
+    StaticSlider,
+    StaticPendulum,
+    CounterweightArm,
+    ReactionWheel,
+    DynamicSlider,
+    ZeroReactionTorque,
+)
 MAX_PLUGINS = 4  # plug-in laws in one process: the loop's fixed-size table of function pointers
 ENTRY_POINT_GROUP = "aerobalance.laws"
 HOOKS = ("rows", "after_solve", "after_dynamics")
@@ -54,6 +60,7 @@ def register_law(cls: type[BalancingLaw]) -> type[BalancingLaw]:
     if len(_plugins) >= MAX_PLUGINS:
         raise ValueError(f"at most {MAX_PLUGINS} plug-in laws in one process")
     from .hooks import check_plugin_hooks
+
     check_plugin_hooks(cls)
     _plugins.append(cls)
     return cls
@@ -79,8 +86,11 @@ def law_code(law: BalancingLaw) -> int:
     cls = type(law)
     table = (*BUILTIN, *plugins())
     if cls not in table:
-        raise field_error("laws.type", f"a registered law ({', '.join(registry())})",
-                          f"{cls.__qualname__} (register it with aerobalance.balancing.register_law)")
+        raise field_error(
+            "laws.type",
+            f"a registered law ({', '.join(registry())})",
+            f"{cls.__qualname__} (register it with aerobalance.balancing.register_law)",
+        )
     return table.index(cls)
 
 
@@ -97,30 +107,48 @@ def law_from_dict(d: dict, path: str = "laws") -> BalancingLaw:
 
 # --- the generated dispatch of the built-in laws ------------------------------------------------
 
+
 def dispatch_source() -> str:
     """The source of :mod:`.dispatch`: one compiled if-chain per hook over :data:`BUILTIN`, then
     the plug-ins' function pointers."""
-    lines = ['"""Generated from aerobalance.balancing.registry.BUILTIN by', '',
-             '    python -m aerobalance.balancing.registry', '',
-             'Do not edit: the compiled dispatch of each law hook by kernel code (the table index)."""', '',
-             'from ..jit import stage', 'from ..layout import LAW_CODE']
-    for cls in BUILTIN:
-        lines.append(f"from . import {cls.__module__.rsplit('.', 1)[1]}")
+    lines = [
+        '"""Generated from aerobalance.balancing.registry.BUILTIN by',
+        "",
+        "    python -m aerobalance.balancing.registry",
+        "",
+        'Do not edit: the compiled dispatch of each law hook by kernel code (the table index)."""',
+        "",
+        "from ..jit import stage",
+        "from ..layout import LAW_CODE",
+    ]
+    # one sorted import line, as ruff's isort writes it (the file is linted like any other)
+    lines.append("from . import " + ", ".join(sorted(cls.__module__.rsplit(".", 1)[1] for cls in BUILTIN)))
     lines.append(f"\nN_BUILTIN = {len(BUILTIN)}")
     for hook in HOOKS:
         args = "k, cm, d, t, r" if hook == "rows" else "k, cm, d, t"
-        lines += ["", "", "@stage", f"def law_{hook}({args}, plugin_{hook}):",
-                  f'    """Call the ``{hook}`` hook of law t."""', "    code = d.law_i[t, LAW_CODE]"]
+        lines += [
+            "",
+            "",
+            "@stage",
+            f"def law_{hook}({args}, plugin_{hook}):",
+            f'    """Call the ``{hook}`` hook of law t."""',
+            "    code = d.law_i[t, LAW_CODE]",
+        ]
         first = True
         for code, cls in enumerate(BUILTIN):
             fn = getattr(cls, hook)
             if fn is None:
                 continue
             module = cls.__module__.rsplit(".", 1)[1]
-            lines += [f"    {'if' if first else 'elif'} code == {code}:", f"        {module}.{fn.py_func.__name__}({args})"]
+            lines += [
+                f"    {'if' if first else 'elif'} code == {code}:",
+                f"        {module}.{fn.py_func.__name__}({args})",
+            ]
             first = False
-        lines += [f"    {'if' if first else 'elif'} code >= N_BUILTIN:",
-                  f"        plugin_{hook}[code - N_BUILTIN]({args})"]
+        lines += [
+            f"    {'if' if first else 'elif'} code >= N_BUILTIN:",
+            f"        plugin_{hook}[code - N_BUILTIN]({args})",
+        ]
     return "\n".join(lines) + "\n"
 
 

@@ -15,12 +15,12 @@ from .geometry import cog_offset, joint_rate_row
 
 
 class Params(NamedTuple):
-    joint: int        # the pendulum's joint index
-    cog_set: int      # the arm bodies whose gravity moment it cancels
-    mass: float       # kg, the bob
-    reach: float      # m, a_c, the bob's distance from the pivot
-    angle: float      # rad, the joint's constant angle
-    pivot_x: float    # m, the pivot in the UAV frame
+    joint: int  # the pendulum's joint index
+    cog_set: int  # the arm bodies whose gravity moment it cancels
+    mass: float  # kg, the bob
+    reach: float  # m, a_c, the bob's distance from the pivot
+    angle: float  # rad, the joint's constant angle
+    pivot_x: float  # m, the pivot in the UAV frame
     pivot_y: float
 
 
@@ -60,12 +60,23 @@ class StaticPendulum(BalancingLaw):
     def validate(self, model, sets):
         body = self.joint_of(model, self.joint, ("revolute",), "laws.static-pendulum")
         if body.parent != "uav" or abs(body.com[1]) > 1e-12 or body.com[0] <= 0 or body.mass <= 0:
-            raise field_error("laws.static-pendulum.joint", "a pendulum on the UAV with its bob on its x axis (com = [a_c > 0, 0], mass > 0)", body.name)
+            raise field_error(
+                "laws.static-pendulum.joint",
+                "a pendulum on the UAV with its bob on its x axis (com = [a_c > 0, 0], mass > 0)",
+                body.name,
+            )
 
     def compile(self, model, sets):
         body = model.joint_body(self.joint)
-        return Params(model.joint_index(self.joint), sets.index("cog"), body.mass, body.com[0], body.joint.angle,
-                      body.joint.origin[0], body.joint.origin[1])
+        return Params(
+            model.joint_index(self.joint),
+            sets.index("cog"),
+            body.mass,
+            body.com[0],
+            body.joint.angle,
+            body.joint.origin[0],
+            body.joint.origin[1],
+        )
 
     def start_residuals(self, model, q, sets):
         body = model.joint_body(self.joint)

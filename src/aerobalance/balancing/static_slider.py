@@ -14,12 +14,12 @@ from .geometry import joint_rate_row, slider_geometry, slider_target
 
 
 class Params(NamedTuple):
-    joint: int        # the slider's joint index
-    cog_set: int      # the arm bodies whose gravity moment it cancels
-    payload: int      # 1: also balance a held payload
-    mass: float       # kg, the battery
-    r_s: float        # m, the battery's height in the UAV frame
-    x0: float         # m, the battery's body-x offset at q = 0
+    joint: int  # the slider's joint index
+    cog_set: int  # the arm bodies whose gravity moment it cancels
+    payload: int  # 1: also balance a held payload
+    mass: float  # kg, the battery
+    r_s: float  # m, the battery's height in the UAV frame
+    x0: float  # m, the battery's body-x offset at q = 0
 
 
 P = slots(Params)

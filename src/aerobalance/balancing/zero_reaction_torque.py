@@ -16,8 +16,8 @@ from .geometry import cog_offset
 
 
 class Params(NamedTuple):
-    zrt_set: int      # the arm-side bodies
-    gravity: int      # 1: the row keeps the arm side's gravity moment off the UAV
+    zrt_set: int  # the arm-side bodies
+    gravity: int  # 1: the row keeps the arm side's gravity moment off the UAV
 
 
 P = slots(Params)

@@ -10,10 +10,13 @@ def scenario_arg(value: str, duration: float | None = None):
     """A preset name or a scenario TOML file (``--duration`` sets the preset's figure-eight)."""
     from ..presets import preset, preset_names
     from ..scenario import load
+
     if value in preset_names():
         if value.startswith("pick/") and duration:
-            raise ValueError(f"--duration: a picking preset runs its own 20 s picking path, got {duration:g} s "
-                             f"for {value}; set trajectory.total_time in a scenario file instead")
+            raise ValueError(
+                f"--duration: a picking preset runs its own 20 s picking path, got {duration:g} s "
+                f"for {value}; set trajectory.total_time in a scenario file instead"
+            )
         return preset(value, duration=duration or 19.0)
     path = Path(value)
     if path.suffix == ".toml" or path.exists():
@@ -45,6 +48,7 @@ def checked(spec, convert=float):
 def number(unit: str, low: float, high: float, open_low: bool = False):
     """The type of a numeric flag: a finite number in [low, high] (``open_low``: (low, high]) of ``unit``."""
     from ..schema import Field
+
     return checked(Field("number", unit, low, high, open_low=open_low))
 
 
@@ -54,6 +58,9 @@ def seconds(high: float = 1e6):
 
 
 def add_force(p) -> None:
-    p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out that does not hold an earlier run (an earlier run's "
-                        "folder is always replaced as a whole)")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace a non-empty --out that does not hold an earlier run (an earlier run's "
+        "folder is always replaced as a whole)",
+    )

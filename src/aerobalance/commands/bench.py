@@ -6,26 +6,45 @@ from . import seconds
 
 MUJOCO_STEPS = 1000
 # (key, header, format) of a row of the per-preset table (aerobalance.tables)
-COLUMNS = (("preset", "preset", None), ("steps", "steps", None), ("first_call_s", "first s", "{:.3f}"),
-           ("us_per_step", "us/step", "{:.3f}"))
-MUJOCO_COLUMNS = (("mj_euler", "MJ Euler", "{:.3f}"), ("mj_rk4", "MJ RK4", "{:.3f}"),
-                  ("euler_ratio", "Euler/ours", "{:.1f}"), ("rk4_ratio", "RK4/ours", "{:.1f}"))
+COLUMNS = (
+    ("preset", "preset", None),
+    ("steps", "steps", None),
+    ("first_call_s", "first s", "{:.3f}"),
+    ("us_per_step", "us/step", "{:.3f}"),
+)
+MUJOCO_COLUMNS = (
+    ("mj_euler", "MJ Euler", "{:.3f}"),
+    ("mj_rk4", "MJ RK4", "{:.3f}"),
+    ("euler_ratio", "Euler/ours", "{:.1f}"),
+    ("rk4_ratio", "RK4/ours", "{:.1f}"),
+)
 
 
 def add(sub):
     p = sub.add_parser("bench", help="µs per simulated step, ours and MuJoCo's (Euler, RK4), as ratios")
     p.add_argument("presets", nargs="*", help="presets (default: all)")
     p.add_argument("--duration", type=seconds(), default=19.0, help="figure-eight period, s")
-    p.add_argument("--repeat", type=int, default=5,
-                   help="timed repetitions (the best counts; with --process the median)")
+    p.add_argument(
+        "--repeat", type=int, default=5, help="timed repetitions (the best counts; with --process the median)"
+    )
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rollouts")
-    p.add_argument("--sweep", metavar="SPEC", help="instead: time a whole sweep (e.g. "
-                   "examples/sweeps/benchmark_1000.toml) and split one run into its stages")
+    p.add_argument(
+        "--sweep",
+        metavar="SPEC",
+        help="instead: time a whole sweep (e.g. examples/sweeps/benchmark_1000.toml) and split one run into its stages",
+    )
     p.add_argument("--workers", type=int, help="sweep processes (default: all cores)")
-    p.add_argument("--process", action="store_true", help="instead: time commands as whole processes "
-                   "(first run after install, cached run, list, --help, reproduce), median of --repeat runs")
-    p.add_argument("--only", metavar="KEYS", help="with --process: comma-separated targets "
-                   "(compile, run, run_figures, list, help, reproduce; default all)")
+    p.add_argument(
+        "--process",
+        action="store_true",
+        help="instead: time commands as whole processes "
+        "(first run after install, cached run, list, --help, reproduce), median of --repeat runs",
+    )
+    p.add_argument(
+        "--only",
+        metavar="KEYS",
+        help="with --process: comma-separated targets (compile, run, run_figures, list, help, reproduce; default all)",
+    )
     p.add_argument("--json", metavar="FILE", help="with --process: also write the figures as JSON")
     p.set_defaults(func=bench)
 
@@ -36,6 +55,7 @@ def bench_process(args) -> int:
     from pathlib import Path
 
     from ..process_bench import markdown, measure
+
     keys = [k.strip() for k in args.only.split(",") if k.strip()] if args.only else None
     result = measure(keys, repeat=args.repeat, progress=lambda line: print(line, file=sys.stderr, flush=True))
     if args.json:
@@ -47,16 +67,21 @@ def bench_process(args) -> int:
 def bench_sweep(args) -> int:
     from ..bench import sweep_stages, time_sweep
     from ..sweep import default_workers, load_spec
+
     spec = load_spec(args.sweep)
     workers = args.workers or default_workers()
     t = time_sweep(spec, workers)
-    print(f"{spec.name}: {t['runs']} runs × {spec.base.run_duration:g} s on {workers} workers: wall "
-          f"{t['wall_s']:.2f} s ({1e3 * t['wall_s'] / t['runs']:.2f} ms/run), CPU {t['cpu_s']:.2f} s")
+    print(
+        f"{spec.name}: {t['runs']} runs × {spec.base.run_duration:g} s on {workers} workers: wall "
+        f"{t['wall_s']:.2f} s ({1e3 * t['wall_s'] / t['runs']:.2f} ms/run), CPU {t['cpu_s']:.2f} s"
+    )
     parts = sweep_stages(spec)
     python = sum(v for k, v in parts.items() if k not in ("kernel", "kernel_us_per_step"))
-    print("one run, one process (CPU ms): " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()
-                                                    if k != "kernel_us_per_step")
-          + f" (kernel {parts['kernel_us_per_step']:.3f} µs/step; Python {python:.2f} ms)")
+    print(
+        "one run, one process (CPU ms): "
+        + ", ".join(f"{k} {v:.2f}" for k, v in parts.items() if k != "kernel_us_per_step")
+        + f" (kernel {parts['kernel_us_per_step']:.3f} µs/step; Python {python:.2f} ms)"
+    )
     return 0
 
 
@@ -74,6 +99,7 @@ def bench(args) -> int:
     from ..bench import base_and_joint_forces, time_scenario
     from ..presets import preset, preset_names
     from ..tables import header, row
+
     names = args.presets or preset_names()
     t0 = time.perf_counter()
     time_scenario(preset(names[0], duration=args.duration), repeat=1)
@@ -81,6 +107,7 @@ def bench(args) -> int:
     columns = COLUMNS
     if not args.no_mujoco:
         from ..validation.rollout import rollout_seconds
+
         columns += MUJOCO_COLUMNS
     print(header(columns))
     # ours for every preset first: MuJoCo's rollout leaves threads that would slow what follows
@@ -95,9 +122,17 @@ def bench(args) -> int:
             controls = base_and_joint_forces(scenario, t["data"])[:MUJOCO_STEPS]
             cs = t["compiled"]
             start = np.concatenate([cs.qb0, cs.qm0])
-            mj = {i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=args.repeat)
-                  / len(controls) * 1e6 for i in ("Euler", "RK4")}
-            measured.update(mj_euler=mj["Euler"], mj_rk4=mj["RK4"], euler_ratio=mj["Euler"] / t["us_per_step"],
-                        rk4_ratio=mj["RK4"] / t["us_per_step"])
+            mj = {
+                i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=args.repeat)
+                / len(controls)
+                * 1e6
+                for i in ("Euler", "RK4")
+            }
+            measured.update(
+                mj_euler=mj["Euler"],
+                mj_rk4=mj["RK4"],
+                euler_ratio=mj["Euler"] / t["us_per_step"],
+                rk4_ratio=mj["RK4"] / t["us_per_step"],
+            )
         print(row(measured, columns), flush=True)
     return 0

@@ -20,16 +20,20 @@ def add(sub):
 def run(args) -> int:
     from ..compare import COLUMNS, compare
     from ..tables import markdown, write_table
+
     # resolve every argument first: a typo fails in one line before any run
     baseline = scenario_arg(args.baseline, args.duration)
     scenarios = [scenario_arg(v, args.duration) for v in args.scenarios]
     rows, results = compare(scenarios, baseline)
     out = Path(args.out)
-    preamble = (f"Baseline {baseline.name}, {baseline.run_duration:g} s; ratios are baseline/preset "
-                "(> 1: the preset does better by that factor).\n\n")
+    preamble = (
+        f"Baseline {baseline.name}, {baseline.run_duration:g} s; ratios are baseline/preset "
+        "(> 1: the preset does better by that factor).\n\n"
+    )
     write_table(rows, out, "compare", COLUMNS, preamble=preamble)
     if not args.no_plots:
         from ..plotting.compare import roll_overlay
+
         roll_overlay(results, out / "roll_overlay.png")
     print(markdown(rows, COLUMNS), end="")
     print(f"wrote {out}/")

@@ -23,6 +23,7 @@ def add(sub):
 def run(args) -> int:
     from ..outputs import safe_name, write_file_atomic
     from ..validation.mjcf import to_mjcf
+
     scenario = scenario_arg(args.scenario)
     xml = to_mjcf(scenario.model, args.timestep, args.integrator)
     out = Path(args.out) if args.out else Path("out", safe_name(scenario.name).replace("/", "_") + ".xml")

@@ -7,8 +7,12 @@ from pathlib import Path
 
 def add(sub):
     p = sub.add_parser("pick", help="load picking (study §5): run the configurations, write figures and a table")
-    p.add_argument("configs", nargs="*", metavar="CONFIG",
-                   help="configurations (default: every pick/ preset of `aerobalance list`); 'x' or 'pick/x'")
+    p.add_argument(
+        "configs",
+        nargs="*",
+        metavar="CONFIG",
+        help="configurations (default: every pick/ preset of `aerobalance list`); 'x' or 'pick/x'",
+    )
     p.add_argument("--out", default="out/pick", help="output folder (default out/pick)")
     p.add_argument("--no-run-figures", action="store_true", help="skip each run's own figure set")
     p.set_defaults(func=pick)
@@ -19,6 +23,7 @@ def pick(args) -> int:
     from ..payload import PICK_CONFIGS, pick_table, run_picks
     from ..plotting.payload import save_pick_figures
     from ..tables import write_table
+
     out = Path(args.out)
     results = run_picks(args.configs or PICK_CONFIGS)
     for r in results:

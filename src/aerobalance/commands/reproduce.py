@@ -13,9 +13,12 @@ def add(sub):
 
 def reproduce(args) -> int:
     from ..report import reproduce as run
+
     info = run(args.out, quick=args.quick, show_progress=not args.no_progress)
     c = info["claims"]
-    print(f"claims: {c['reproduced']} reproduced, {c['not reproduced']} not reproduced, "
-          f"{c['not applicable']} not applicable; {info['wall_time_s']:.1f} s")
+    print(
+        f"claims: {c['reproduced']} reproduced, {c['not reproduced']} not reproduced, "
+        f"{c['not applicable']} not applicable; {info['wall_time_s']:.1f} s"
+    )
     print(f"wrote {args.out}/index.html and {args.out}/summary.md")
     return 0

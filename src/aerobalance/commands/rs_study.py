@@ -16,19 +16,23 @@ def add(sub):
 
 
 def run(args) -> int:
-    from ..tables import markdown, write_table
     from ..model.core import field_error
     from ..studies import RS_COLUMNS, rs_study
+    from ..tables import markdown, write_table
+
     if not args.duration > 0:
         raise field_error("--duration", "> 0 s", args.duration)
     rows = rs_study(duration=args.duration)
     out = Path(args.out)
     falls = all(r["roll_ratio_prev"] > 1 for r in rows[1:])
-    verdict = (f"sliding-battery, {args.duration:g} s: max |roll| "
-               f"{'falls monotonically' if falls else 'does NOT fall monotonically'} as r_s decreases (study R4).\n")
+    verdict = (
+        f"sliding-battery, {args.duration:g} s: max |roll| "
+        f"{'falls monotonically' if falls else 'does NOT fall monotonically'} as r_s decreases (study R4).\n"
+    )
     write_table(rows, out, "rs_study", RS_COLUMNS, preamble=verdict + "\n")
     if not args.no_plots:
         from ..plotting.studies import rs_figure
+
         rs_figure(rows, out / "rs_study.png")
     print(markdown(rows, RS_COLUMNS), end="")
     print(verdict, end="")

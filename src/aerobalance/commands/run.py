@@ -10,9 +10,12 @@ from . import add_force, scenario_arg, seconds
 def add(sub):
     p = sub.add_parser("run", help="simulate a preset or a scenario file")
     p.add_argument("scenario", help="preset name or scenario .toml")
-    p.add_argument("--out", default=None,
-                   help="output folder (default out/<name>); written in full or not at all: the run goes "
-                        "to a temporary folder beside it, renamed into place when complete")
+    p.add_argument(
+        "--out",
+        default=None,
+        help="output folder (default out/<name>); written in full or not at all: the run goes "
+        "to a temporary folder beside it, renamed into place when complete",
+    )
     p.add_argument("--duration", type=seconds(), default=None, help="figure-eight period / run length, s")
     p.add_argument("--format", default="csv", help="comma-separated: csv (default), npz, parquet, mat")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
@@ -24,8 +27,9 @@ def add(sub):
 
 def run(args) -> int:
     from ..outputs import default_folder, staged_folder
-    from ..timeseries import check_formats
     from ..simulate import simulate
+    from ..timeseries import check_formats
+
     formats = check_formats(tuple(f.strip() for f in args.format.split(",") if f.strip()) or ("",))
     scenario = scenario_arg(args.scenario, args.duration)
     out = Path(args.out) if args.out else default_folder(scenario.name)
@@ -41,6 +45,7 @@ def run(args) -> int:
 
 def list_presets(args) -> int:
     from ..presets import preset_info, preset_names
+
     for name in preset_names():
         section, description = preset_info(name)
         print(f"{name:30s} §{section:4s} {description}")

@@ -12,6 +12,7 @@ def add(sub):
 def run(args) -> int:
     from ..outputs import write_file_atomic
     from ..schema import markdown
+
     if args.out:
         write_file_atomic(args.out, markdown())
         print(f"wrote {args.out}")

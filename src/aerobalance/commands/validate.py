@@ -13,7 +13,7 @@ from pathlib import Path
 
 from . import scenario_arg, seconds
 
-DURATION = 10.0                   # s: the figure-eight of presets validated by default (issue 8)
+DURATION = 10.0  # s: the figure-eight of presets validated by default (issue 8)
 
 # (key, header, format) of a validation row; the shares are of our peak values
 COLUMNS = (
@@ -36,19 +36,27 @@ def add(sub):
     p = sub.add_parser("validate", help="replay a run in MuJoCo and compare UAV x, y and roll")
     p.add_argument("scenario", nargs="?", help="preset name or scenario .toml (not with --all)")
     p.add_argument("--all", action="store_true", help="every registered preset, as a table")
-    p.add_argument("--duration", type=seconds(), default=None,
-                   help="figure-eight period / run length, s (default: 10 for presets, the file's own)")
+    p.add_argument(
+        "--duration",
+        type=seconds(),
+        default=None,
+        help="figure-eight period / run length, s (default: 10 for presets, the file's own)",
+    )
     p.add_argument("--out", default=None, help="output folder (default out/validate[/<name>])")
     p.add_argument("--dt-study", action="store_true", help="repeat at our Δt = 1, 0.5, 0.25 ms")
     p.add_argument("--timestep", type=seconds(0.1), default=2.5e-4, help="largest MuJoCo RK4 step, s (default 2.5e-4)")
-    p.add_argument("--full", action="store_true",
-                   help="compare all that ran, also past a condition of 1e4 or a joint acceleration of 1e3")
+    p.add_argument(
+        "--full",
+        action="store_true",
+        help="compare all that ran, also past a condition of 1e4 or a joint acceleration of 1e3",
+    )
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(func=run)
 
 
 def _scenarios(args):
     from ..presets import preset_names
+
     if args.all == bool(args.scenario):
         raise ValueError("scenario: give one PRESET|FILE.toml, or --all")
     names = preset_names() if args.all else [args.scenario]
@@ -61,16 +69,19 @@ def _scenarios(args):
         if name.startswith("pick/"):
             return None if args.all else args.duration
         return args.duration or DURATION
+
     return [scenario_arg(n, duration(n)) for n in names]
 
 
 def _file_name(name: str) -> str:
     from ..outputs import safe_name
+
     return safe_name(name).replace("/", "_")  # '..' or an absolute name stays under out/validate
 
 
 def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None:
     from ..tables import markdown, write_table
+
     write_table(rows, out, stem, columns, preamble)
     clean = [{k: v for k, v in r.items() if not isinstance(v, (list, tuple))} for r in rows]
     (out / f"{stem}.json").write_text(json.dumps(clean, indent=2, default=float) + "\n")
@@ -79,6 +90,7 @@ def _print_and_write(rows, out: Path, stem: str, columns, preamble: str) -> None
 
 def run(args) -> int:
     from ..validation.replay import DT_STUDY, table_row, validate
+
     scenarios = _scenarios(args)
     out = Path(args.out or (Path("out") / "validate" / ("" if args.all else _file_name(scenarios[0].name))))
     out.mkdir(parents=True, exist_ok=True)
@@ -86,11 +98,16 @@ def run(args) -> int:
     if plots:
         from ..plotting import save
         from ..plotting.validation import dt_study_figure, overlay_figure
-    note = (f"MuJoCo RK4, largest step {args.timestep:g} s; allowed: max(2 % of our peak, "
-            "1e-4 rad or m · Δt/1 ms); joint tracking ≤ 1e-6. "
-            + ("All that ran is compared.\n\n" if args.full else
-               "Runs are compared up to the first sample whose task-matrix condition exceeds 1e4 or whose "
-               "joint accelerations exceed 1e3 rad/s² (m/s²).\n\n"))
+    note = (
+        f"MuJoCo RK4, largest step {args.timestep:g} s; allowed: max(2 % of our peak, "
+        "1e-4 rad or m · Δt/1 ms); joint tracking ≤ 1e-6. "
+        + (
+            "All that ran is compared.\n\n"
+            if args.full
+            else "Runs are compared up to the first sample whose task-matrix condition exceeds 1e4 or whose "
+            "joint accelerations exceed 1e3 rad/s² (m/s²).\n\n"
+        )
+    )
     rows, study = [], []
     ok = True
     for scenario in scenarios:

@@ -4,5 +4,18 @@ from .core import JOINT_TYPES, Base, Body, Joint, Model, ModelError, Point, fiel
 from .io import check_keys, model_description, model_from_dict, model_to_dict
 from .presets import uam
 
-__all__ = ["JOINT_TYPES", "Base", "Body", "Joint", "Model", "ModelError", "Point", "field_error",
-           "check_keys", "model_description", "model_from_dict", "model_to_dict", "uam"]
+__all__ = [
+    "JOINT_TYPES",
+    "Base",
+    "Body",
+    "Joint",
+    "Model",
+    "ModelError",
+    "Point",
+    "field_error",
+    "check_keys",
+    "model_description",
+    "model_from_dict",
+    "model_to_dict",
+    "uam",
+]

@@ -15,15 +15,15 @@ _JOINT_CODE = {"fixed": FIXED, "revolute": REVOLUTE, "prismatic": PRISMATIC}
 class CompiledModel(NamedTuple):
     """Flat arrays of a model; index 0 is the UAV. Lengths m, masses kg, inertias kg·m²."""
 
-    parent: np.ndarray     # int64[nb], -1 for the UAV
-    jtype: np.ndarray      # int64[nb], FIXED / REVOLUTE / PRISMATIC
-    qidx: np.ndarray       # int64[nb], index in q_m, -1 where fixed
-    origin: np.ndarray     # float64[nb, 2], joint position in the parent frame
-    alpha: np.ndarray      # float64[nb], constant joint angle
-    mass: np.ndarray       # float64[nb]
-    inertia: np.ndarray    # float64[nb], about the CoG
-    com: np.ndarray        # float64[nb, 2], CoG in the body frame
-    gravity: float         # m/s², acting along -y
+    parent: np.ndarray  # int64[nb], -1 for the UAV
+    jtype: np.ndarray  # int64[nb], FIXED / REVOLUTE / PRISMATIC
+    qidx: np.ndarray  # int64[nb], index in q_m, -1 where fixed
+    origin: np.ndarray  # float64[nb, 2], joint position in the parent frame
+    alpha: np.ndarray  # float64[nb], constant joint angle
+    mass: np.ndarray  # float64[nb]
+    inertia: np.ndarray  # float64[nb], about the CoG
+    com: np.ndarray  # float64[nb, 2], CoG in the body frame
+    gravity: float  # m/s², acting along -y
     n_joints: int
 
 
@@ -50,8 +50,7 @@ def compile_model(model: Model) -> CompiledModel:
         origin[i] = b.joint.origin
         alpha[i] = b.joint.angle
         mass[i], inertia[i], com[i] = b.mass, b.inertia, b.com
-    return CompiledModel(parent, jtype, qidx, origin, alpha, mass, inertia, com,
-                         float(model.gravity), int(k))
+    return CompiledModel(parent, jtype, qidx, origin, alpha, mass, inertia, com, float(model.gravity), int(k))
 
 
 def body_mask(model: Model, names) -> np.ndarray:

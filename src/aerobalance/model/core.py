@@ -33,7 +33,7 @@ def field_error(field_path: str, allowed: str, value: object) -> ModelError:
     """One-line error naming the field, the allowed range and the value given (shortened)."""
     shown = repr(value)
     if len(shown) > SHOWN_CHARACTERS:
-        shown = f"{shown[:SHOWN_CHARACTERS - 20]}… ({len(shown)} characters)"
+        shown = f"{shown[: SHOWN_CHARACTERS - 20]}… ({len(shown)} characters)"
     return ModelError(f"{field_path}: must be {allowed}, got {shown}")
 
 
@@ -196,7 +196,9 @@ class Model:
                     progress = True
             if not progress:
                 b = pending[0]
-                raise field_error(f"model.bodies.{b.name}.parent", f"one of {sorted(known | set(names) - {b.name})}", b.parent)
+                raise field_error(
+                    f"model.bodies.{b.name}.parent", f"one of {sorted(known | set(names) - {b.name})}", b.parent
+                )
         coords = [b.joint.name for b in ordered if b.joint.type != "fixed"]
         for c in coords:
             if coords.count(c) > 1:

@@ -57,9 +57,16 @@ def model_from_dict(d: dict, path: str = "model") -> Model:
         jd = bd.get("joint", {})
         check_keys(f"{path}.bodies.{name}.joint", jd, _JOINT_KEYS)
         joint = Joint(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in jd.items()})
-        bodies.append(Body(name=name, parent=bd["parent"], joint=joint,
-                           mass=bd.get("mass", 0.0), inertia=bd.get("inertia", 0.0),
-                           com=tuple(bd.get("com", (0.0, 0.0)))))
+        bodies.append(
+            Body(
+                name=name,
+                parent=bd["parent"],
+                joint=joint,
+                mass=bd.get("mass", 0.0),
+                inertia=bd.get("inertia", 0.0),
+                com=tuple(bd.get("com", (0.0, 0.0))),
+            )
+        )
     points = []
     points_d = d.get("points", {})
     for name, pd in points_d.items():
@@ -67,8 +74,13 @@ def model_from_dict(d: dict, path: str = "model") -> Model:
         if "body" not in pd:
             raise field_error(f"{path}.points.{name}.body", "the name of a body", None)
         points.append(Point(name=name, body=pd["body"], position=tuple(pd.get("position", (0.0, 0.0)))))
-    return Model(name=d.get("name", "model"), base=Base(**base_d), bodies=tuple(bodies),
-                 points=tuple(points), gravity=d.get("gravity", 9.81))
+    return Model(
+        name=d.get("name", "model"),
+        base=Base(**base_d),
+        bodies=tuple(bodies),
+        points=tuple(points),
+        gravity=d.get("gravity", 9.81),
+    )
 
 
 def model_to_dict(model: Model) -> dict:
@@ -82,8 +94,7 @@ def model_to_dict(model: Model) -> dict:
             j["position_limits"] = list(b.joint.position_limits)
         if b.joint.velocity_limit is not None:
             j["velocity_limit"] = b.joint.velocity_limit
-        bodies[b.name] = {"parent": b.parent, "mass": b.mass, "inertia": b.inertia,
-                          "com": list(b.com), "joint": j}
+        bodies[b.name] = {"parent": b.parent, "mass": b.mass, "inertia": b.inertia, "com": list(b.com), "joint": j}
     return {
         "name": model.name,
         "gravity": model.gravity,

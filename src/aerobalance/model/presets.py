@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import copy
 import tomllib
-from functools import lru_cache
+from functools import cache
 from importlib.resources import files
 
 from .core import Model, field_error
@@ -37,7 +37,7 @@ def model_names() -> list[str]:
     return sorted(p.name.removesuffix(".toml") for p in CATALOGUE.iterdir() if p.name.endswith(".toml"))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _read(path) -> dict:
     return tomllib.loads(path.read_text())
 
@@ -73,6 +73,5 @@ def uam(arm: str = "2r", mechanism: str = "fixed-battery") -> Model:
     if mechanism not in MECHANISMS:
         raise ValueError(f"mechanism: must be one of {', '.join(MECHANISMS)}, got {mechanism!r}")
     if f"{arm}-{mechanism}" not in model_names():
-        raise ValueError(f"mechanism: {mechanism!r} is defined for the 2r arm only (the study's §2.4), "
-                         f"got arm {arm!r}")
+        raise ValueError(f"mechanism: {mechanism!r} is defined for the 2r arm only (the study's §2.4), got arm {arm!r}")
     return load_model(f"{arm}-{mechanism}")

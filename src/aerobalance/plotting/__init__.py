@@ -25,9 +25,9 @@ from .. import kinematics as kin  # noqa: E402
 PANEL = (8.0, 5.0)  # in, one figure; readable at DPI
 DPI = 100
 UAV_HALF_SPAN = 0.30  # m, drawing only: the UAV outline's half length along body x
-ROTOR = 0.06          # m, drawing only: rotor stub height and half width
-BOX = (0.20, 0.07)    # m, battery box drawn (the docs/assumptions.md inertia assumption)
-WHEEL_RADIUS = 0.04   # m, drawing only
+ROTOR = 0.06  # m, drawing only: rotor stub height and half width
+BOX = (0.20, 0.07)  # m, battery box drawn (the docs/assumptions.md inertia assumption)
+WHEEL_RADIUS = 0.04  # m, drawing only
 ARM_COLOUR, MECH_COLOUR, UAV_COLOUR = "tab:blue", "tab:orange", "0.25"
 # law kinds whose runs get moments.png (study §3.1–3.3)
 MOMENT_LAWS = ("reaction-wheel", "dynamic-slider", "zero-reaction-torque")
@@ -72,8 +72,9 @@ def decimated(t, y, buckets: int = BUCKETS):
     whole = buckets * k
     blocks = y[:whole].reshape(buckets, k)
     starts = np.arange(buckets) * k
-    keep = np.unique(np.concatenate([blocks.argmin(1) + starts, blocks.argmax(1) + starts, [0, n - 1],
-                                     np.arange(whole, n)]))
+    keep = np.unique(
+        np.concatenate([blocks.argmin(1) + starts, blocks.argmax(1) + starts, [0, n - 1], np.arange(whole, n)])
+    )
     return t[keep], y[keep]
 
 
@@ -119,8 +120,11 @@ def joint_groups(scenario):
     for body in scenario.model.moving_bodies:
         j = body.joint.name
         groups["wheel" if j in wheels else body.joint.type].append(j)
-    spec = {"revolute": ("revolute joints", "rad", "rad/s"), "prismatic": ("prismatic joints", "m", "m/s"),
-            "wheel": ("reaction wheel", "rad", "rad/s")}
+    spec = {
+        "revolute": ("revolute joints", "rad", "rad/s"),
+        "prismatic": ("prismatic joints", "m", "m/s"),
+        "wheel": ("reaction wheel", "rad", "rad/s"),
+    }
     return [(*spec[k], tuple(v)) for k, v in groups.items() if v]
 
 
@@ -158,10 +162,11 @@ def _joint_figure(result, what: str, suffix: str, velocity: bool):
                 limits.setdefault(limit, []).append(j)
         for k, (limit, joints) in enumerate(limits.items()):
             style = {"color": f"C{len(names) + k}", "ls": "--", "lw": 1}
-            lines += [(f"limit ±{limit:g} {u} ({', '.join(joints)})", np.full_like(result.t, limit), style),
-                      ("_", np.full_like(result.t, -limit), style)]
-        series(ax, result.t, lines, f"{heading}\n{', '.join(names)} ({u})",
-               "t (s)" if i == len(groups) - 1 else None)
+            lines += [
+                (f"limit ±{limit:g} {u} ({', '.join(joints)})", np.full_like(result.t, limit), style),
+                ("_", np.full_like(result.t, -limit), style),
+            ]
+        series(ax, result.t, lines, f"{heading}\n{', '.join(names)} ({u})", "t (s)" if i == len(groups) - 1 else None)
     return finish(fig)
 
 
@@ -197,8 +202,13 @@ def _clip_first_step(ax, y):
     if lo - pad <= y[0] <= hi + pad:
         return
     ax.set_ylim(lo - pad, hi + pad)
-    ax.annotate(f"step 0 off scale: {y[0]:.3g} (lagged start)", xy=(0.04, 0.95),
-                xycoords="axes fraction", va="top", fontsize="small")
+    ax.annotate(
+        f"step 0 off scale: {y[0]:.3g} (lagged start)",
+        xy=(0.04, 0.95),
+        xycoords="axes fraction",
+        va="top",
+        fontsize="small",
+    )
 
 
 def wheel_figure(result):
@@ -207,9 +217,17 @@ def wheel_figure(result):
     fig, (a1, a2) = panels(2, title(result, "Reaction wheel"))
     lim = law.speed_limit
     style = {"color": "r", "ls": "--", "lw": 1}
-    series(a1, result.t, [(f"{j} speed", result[f"{j}_vel"]),
-                          (f"speed limit ±{lim:g} rad/s", np.full_like(result.t, lim), style),
-                          ("_", np.full_like(result.t, -lim), style)], "speed (rad/s)", None)
+    series(
+        a1,
+        result.t,
+        [
+            (f"{j} speed", result[f"{j}_vel"]),
+            (f"speed limit ±{lim:g} rad/s", np.full_like(result.t, lim), style),
+            ("_", np.full_like(result.t, -lim), style),
+        ],
+        "speed (rad/s)",
+        None,
+    )
     series(a2, result.t, [(f"{j} acceleration", result[f"{j}_acc"])], "acceleration (rad/s²)")
     return finish(fig)
 
@@ -260,17 +278,25 @@ def _draw_body(ax, model, theta, p, cg, body, colour):
     if joint.type == "prismatic":
         lo, hi = joint.position_limits or (-0.1, 0.1)
         rail_dir = np.array([math.cos(theta[i]), math.sin(theta[i])])
-        ax.plot(*np.array([start + lo * rail_dir, start + hi * rail_dir]).T, color="0.3", lw=2, zorder=4,
-                label=f"slider rail {joint.name} ({lo:g}…{hi:g} m)")
+        ax.plot(
+            *np.array([start + lo * rail_dir, start + hi * rail_dir]).T,
+            color="0.3",
+            lw=2,
+            zorder=4,
+            label=f"slider rail {joint.name} ({lo:g}…{hi:g} m)",
+        )
     if joint.type != "revolute":  # battery: a box centred on its CoG
         w, h = BOX
-        corners = [_to_world(theta, p, i, (body.com[0] + sx * w / 2, body.com[1] + sy * h / 2))
-                   for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        corners = [
+            _to_world(theta, p, i, (body.com[0] + sx * w / 2, body.com[1] + sy * h / 2))
+            for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+        ]
         ax.add_patch(Polygon(corners, closed=True, fc=colour, ec="k", alpha=0.5, label=body.name))
         return
     if body.mass == 0 and body.inertia > 0:  # reaction wheel: circle and a spoke showing its angle
-        ax.add_patch(Circle(start, WHEEL_RADIUS, fc="white", ec=colour, lw=2, zorder=3,
-                            label=f"{body.name} ({joint.name})"))
+        ax.add_patch(
+            Circle(start, WHEEL_RADIUS, fc="white", ec=colour, lw=2, zorder=3, label=f"{body.name} ({joint.name})")
+        )
         ax.plot(*np.array([start, _to_world(theta, p, i, (WHEEL_RADIUS, 0.0))]).T, color=colour, lw=2, zorder=3)
         return
     bob = body.inertia == 0 and body.mass > 0  # a point mass: the pendulum bob, its rod ends there
@@ -296,8 +322,9 @@ def uam_figure(result):
     s, model = result.scenario, result.model
     q = result.q()[-1]
     theta, p, cg = kin.frames(model, q)
-    fig, axd = plt.subplot_mosaic([["uam", "legend"], ["uam", "path"]], figsize=(12.0, 7.5),
-                                  width_ratios=(2.0, 1.0), height_ratios=(1.5, 1.0))
+    fig, axd = plt.subplot_mosaic(
+        [["uam", "legend"], ["uam", "path"]], figsize=(12.0, 7.5), width_ratios=(2.0, 1.0), height_ratios=(1.5, 1.0)
+    )
     fig.suptitle(title(result, "The UAM at the end of the run"))
     ax = axd["uam"]
     ax.plot(result["ee_x_des"], result["ee_y_des"], color="0.6", lw=3, label="EE path, desired")
@@ -309,21 +336,28 @@ def uam_figure(result):
         _draw_body(ax, model, theta, p, cg, body, ARM_COLOUR if body.name in arm else MECH_COLOUR)
     ax.plot([], [], marker="x", color="k", ls="none", label="link CoGs")
     pt = model.point(s.ee_point)
-    ax.plot(*kin.point_position(model, q, pt.body, pt.position), marker="o", color="tab:red", ms=8,
-            ls="none", label="end-effector")
+    ax.plot(
+        *kin.point_position(model, q, pt.body, pt.position),
+        marker="o",
+        color="tab:red",
+        ms=8,
+        ls="none",
+        label="end-effector",
+    )
     ax.plot(*kin.system_cog(model, q), marker="P", color="k", ms=11, ls="none", label="UAM CoG", zorder=7)
-    ax.plot(*c_uav, marker="o", color=UAV_COLOUR, mfc="none", mew=2, ms=14, ls="none", label="UAV CoG",
-            zorder=6)
+    ax.plot(*c_uav, marker="o", color=UAV_COLOUR, mfc="none", mew=2, ms=14, ls="none", label="UAV CoG", zorder=6)
     cw = counterweight_bodies(s)
     if cw:
         for names, colour, what in ((tuple(s.bodies.cog), ARM_COLOUR, "arm"), (cw, MECH_COLOUR, "counterweight")):
             cog = kin.system_cog(model, q, names)
             mass = sum(model.body(b).mass for b in names)
-            ax.plot(*cog, marker="*", color=colour, ms=14, mec="k", ls="none", label=f"{what} CoG ({mass:g} kg)",
-                    zorder=7)
+            ax.plot(
+                *cog, marker="*", color=colour, ms=14, mec="k", ls="none", label=f"{what} CoG ({mass:g} kg)", zorder=7
+            )
             lever = (cog[0] - c_uav[0]) * 1e3
-            _projection(ax, c_uav, u, cog, colour,
-                        f"{what} CoG → UAV axis: Δx {lever:+.1f} mm, m·Δx {mass * lever:+.1f} kg·mm")
+            _projection(
+                ax, c_uav, u, cog, colour, f"{what} CoG → UAV axis: Δx {lever:+.1f} mm, m·Δx {mass * lever:+.1f} kg·mm"
+            )
     ax.set_aspect("equal", adjustable="datalim")
     decorate(ax, "y (m)", "x (m)")
     axd["legend"].axis("off")
@@ -331,8 +365,9 @@ def uam_figure(result):
     path = axd["path"]
     path.plot(1e3 * (result["x"] - result.q0[0]), 1e3 * (result["y"] - result.q0[1]), color="tab:green")
     path.plot(0, 0, marker="o", color="k", ls="none", label="start")
-    path.plot(1e3 * (q[0] - result.q0[0]), 1e3 * (q[1] - result.q0[1]), marker="s", color="tab:green",
-              ls="none", label="end")
+    path.plot(
+        1e3 * (q[0] - result.q0[0]), 1e3 * (q[1] - result.q0[1]), marker="s", color="tab:green", ls="none", label="end"
+    )
     path.set_aspect("equal", adjustable="datalim")
     path.set_title("UAV CoG path", fontsize="medium")
     decorate(path, "y − y₀ (mm)", "x − x₀ (mm)", legend=True)
@@ -342,9 +377,14 @@ def uam_figure(result):
 # --- the set -----------------------------------------------------------------------------------
 def figures(result) -> dict:
     """{file name: builder} of the figures this run gets."""
-    out = {"uam.png": uam_figure, "translation.png": translation_figure, "roll.png": roll_figure,
-           "controls.png": controls_figure, "joints.png": joints_figure,
-           "joint_velocities.png": joint_velocities_figure}
+    out = {
+        "uam.png": uam_figure,
+        "translation.png": translation_figure,
+        "roll.png": roll_figure,
+        "controls.png": controls_figure,
+        "joints.png": joints_figure,
+        "joint_velocities.png": joint_velocities_figure,
+    }
     kinds = {law.kind for law in result.scenario.laws}
     if kinds & set(MOMENT_LAWS):
         out["moments.png"] = moments_figure

@@ -42,8 +42,9 @@ def forces_figure(result):
     fig, ax = plt.subplots(figsize=(8.0, 4.5), constrained_layout=True)
     t = result.t
     ax.plot(t, result["contact_force"], color="tab:red", label="on the ground: contact spring force $F_{con}$")
-    ax.plot(t, -result["payload_fy"], color="tab:blue",
-            label="on the end-effector: $-F_y = m_l(g + \\ddot y_e) - F_{con}$")
+    ax.plot(
+        t, -result["payload_fy"], color="tab:blue", label="on the end-effector: $-F_y = m_l(g + \\ddot y_e) - F_{con}$"
+    )
     _events(ax, result)
     m = result.scenario.payload.mass
     g = result.model.gravity
@@ -54,8 +55,10 @@ def forces_figure(result):
     ax.set_ylim(-0.05 * m * g, 1.15 * m * g)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="center left", fontsize="small")
-    ax.set_title(f"Payload forces along y (study Fig. 5.1) — {result.scenario.name}, {m:g} kg, "
-                 f"$k_s$ = {result.scenario.payload.stiffness:g} N/m")
+    ax.set_title(
+        f"Payload forces along y (study Fig. 5.1) — {result.scenario.name}, {m:g} kg, "
+        f"$k_s$ = {result.scenario.payload.stiffness:g} N/m"
+    )
     return fig
 
 
@@ -75,8 +78,10 @@ def trajectory_figure(trajectory, lift_off=None, dt=1e-3):
             ax.set_ylabel(f"{axis} {what} ({unit})")
             ax.grid(True, alpha=0.3)
         axes[1, col].set_xlabel("t (s)")
-    fig.suptitle("Desired end-effector velocity and acceleration (study Fig. 5.2)\ndotted: grasp; "
-                 "dashed: end of the slow retreat" + ("; red: lift-off in the run" if lift_off else ""))
+    fig.suptitle(
+        "Desired end-effector velocity and acceleration (study Fig. 5.2)\ndotted: grasp; "
+        "dashed: end of the slow retreat" + ("; red: lift-off in the run" if lift_off else "")
+    )
     return fig
 
 
@@ -104,13 +109,13 @@ def roll_figure(results):
             ax.legend(fontsize="x-small", loc="lower left")
         # |roll| at exactly zero has no logarithm: those steps are left out of the log panel
         log_ax.semilogy(r.t, np.abs(roll), color=f"C{i}", lw=0.8, label=name)
-    log_ax.axhline(math.degrees(ROUND_OFF_RAD), color="0.3", lw=0.8, ls="--",
-                   label=f"round-off ({ROUND_OFF_RAD:g} rad)")
+    log_ax.axhline(
+        math.degrees(ROUND_OFF_RAD), color="0.3", lw=0.8, ls="--", label=f"round-off ({ROUND_OFF_RAD:g} rad)"
+    )
     log_ax.set_xlim(0, max(r.scenario.run_duration for r in results))
     log_ax.set_xlabel("t (s)")
     log_ax.set_ylabel("|roll| (deg)")
-    log_ax.set_title("|roll|, log scale (the configurations differ by orders of magnitude)",
-                     fontsize="medium")
+    log_ax.set_title("|roll|, log scale (the configurations differ by orders of magnitude)", fontsize="medium")
     log_ax.grid(True, which="major", alpha=0.3)
     log_ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.suptitle("UAV roll during load picking (study Fig. 5.3)")
@@ -123,10 +128,11 @@ def save_pick_figures(results, out_dir, prefix="pick_"):
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     reference = next((r for r in results if r.termination == "completed"), results[0])
-    figures = {"forces": forces_figure(reference),
-               "trajectory": trajectory_figure(reference.scenario.trajectory,
-                                               reference.summary.get("lift_off_time")),
-               "roll": roll_figure(results)}
+    figures = {
+        "forces": forces_figure(reference),
+        "trajectory": trajectory_figure(reference.scenario.trajectory, reference.summary.get("lift_off_time")),
+        "roll": roll_figure(results),
+    }
     paths = []
     for name, fig in figures.items():
         path = out / f"{prefix}{name}.png"

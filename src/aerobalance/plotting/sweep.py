@@ -35,8 +35,7 @@ def metric_figure(table: dict, paths, metric: str, title: str = ""):
     """One metric against every swept parameter, one panel per parameter."""
     y = np.asarray([np.nan if v is None else v for v in table[metric]], float)
     term = table["termination"]
-    fig, axes = plt.subplots(len(paths), 1, figsize=(PANEL[0], 0.8 * PANEL[1] * max(1.25, len(paths))),
-                             squeeze=False)
+    fig, axes = plt.subplots(len(paths), 1, figsize=(PANEL[0], 0.8 * PANEL[1] * max(1.25, len(paths))), squeeze=False)
     fig.suptitle(f"{metric} — sweep {title} ({len(y)} runs)")
     for ax, path in zip(axes[:, 0], paths):
         x, labels = _axis(table[path])
@@ -47,8 +46,10 @@ def metric_figure(table: dict, paths, metric: str, title: str = ""):
             for g, key in enumerate(groups):
                 idx = np.array([i for i, k in enumerate(keys) if k == key])
                 idx = idx[np.argsort(x[idx], kind="stable")]
-                label = ", ".join(f"{p} = {v:g}" if isinstance(v, float) else f"{p} = {v}"
-                                  for p, v in zip(others, key)) or "_"
+                label = (
+                    ", ".join(f"{p} = {v:g}" if isinstance(v, float) else f"{p} = {v}" for p, v in zip(others, key))
+                    or "_"
+                )
                 ax.plot(x[idx], y[idx], marker="o", ms=4, color=f"C{g}", label=label)
         else:  # too many curves: colour the runs by the first other parameter
             colour, _ = _axis(table[others[0]])
@@ -56,9 +57,16 @@ def metric_figure(table: dict, paths, metric: str, title: str = ""):
             fig.colorbar(dots, ax=ax, label=others[0])
         for c, cause in enumerate(sorted({t for t in term if t != "completed"})):
             idx = [i for i, t in enumerate(term) if t == cause]
-            ax.plot(x[idx], np.nan_to_num(y[idx], nan=np.nanmin(y) if np.isfinite(y).any() else 0.0),
-                    ls="none", marker="x", ms=9, mew=2, color=CAUSE_COLOURS[c % len(CAUSE_COLOURS)],
-                    label=f"ended: {cause} ({len(idx)})")
+            ax.plot(
+                x[idx],
+                np.nan_to_num(y[idx], nan=np.nanmin(y) if np.isfinite(y).any() else 0.0),
+                ls="none",
+                marker="x",
+                ms=9,
+                mew=2,
+                color=CAUSE_COLOURS[c % len(CAUSE_COLOURS)],
+                label=f"ended: {cause} ({len(idx)})",
+            )
         if labels:
             ax.set_xticks(range(len(labels)), labels)
         ax.set_xlabel(path)

@@ -13,9 +13,11 @@ from . import decorate, finish
 
 # (key, index of its start value in q₀ (None: 0), label, unit, difference unit, scale to unit
 # (None: degrees), scale to difference unit) of the three compared UAV coordinates
-_QUANTITIES = (("x", 0, "x − x₀", "mm", "µm", 1e3, 1e6),
-               ("y", 1, "y − y₀", "mm", "µm", 1e3, 1e6),
-               ("roll", None, "roll φ", "deg", "µrad", None, 1e6))
+_QUANTITIES = (
+    ("x", 0, "x − x₀", "mm", "µm", 1e3, 1e6),
+    ("y", 1, "y − y₀", "mm", "µm", 1e3, 1e6),
+    ("roll", None, "roll φ", "deg", "µrad", None, 1e6),
+)
 
 
 def overlay_figure(rep, q0, name: str):
@@ -31,10 +33,14 @@ def overlay_figure(rep, q0, name: str):
     """
     m = rep.metrics
     fig, axes = plt.subplots(3, 2, figsize=(12.0, 9.0), sharex=True, squeeze=False)
-    heading = (f"MuJoCo replay — {name}, Δt = {1e3 * m['dt']:g} ms ours, MuJoCo {m['integrator']} "
-               f"h = {1e3 * m['timestep']:g} ms; joint tracking error {m['joint_tracking_error']:.1e}")
+    heading = (
+        f"MuJoCo replay — {name}, Δt = {1e3 * m['dt']:g} ms ours, MuJoCo {m['integrator']} "
+        f"h = {1e3 * m['timestep']:g} ms; joint tracking error {m['joint_tracking_error']:.1e}"
+    )
     if m.get("resolved_until") is not None:
-        heading += f"\ncompared up to t = {m['resolved_until']:.3f} s (then condition > 1e4 or joint acceleration > 1e3)"
+        heading += (
+            f"\ncompared up to t = {m['resolved_until']:.3f} s (then condition > 1e4 or joint acceleration > 1e3)"
+        )
     elif rep.metrics["termination"] != "completed":
         heading += f"\nrun ended: {m['termination']} at t = {m['simulated_time']:.2f} s"
     fig.suptitle(heading)
@@ -44,8 +50,10 @@ def overlay_figure(rep, q0, name: str):
         if scale is None:  # roll in degrees
             show = np.degrees
         else:
+
             def show(v, off=off, scale=scale):
                 return scale * (v - off)
+
         ax, dax = axes[row]
         ax.plot(rep.t, show(ours), label="ours", lw=2.0)
         ax.plot(rep.t, show(theirs), label="MuJoCo", lw=1.0, ls="--")
@@ -53,8 +61,11 @@ def overlay_figure(rep, q0, name: str):
         decorate(ax, f"{label} ({unit})", "t (s)" if last else None, legend=True)
         dax.plot(rep.t, dscale * (theirs - ours), color="C3", lw=1.0)
         si = "rad" if key == "roll" else "m"
-        dax.set_title(f"max |Δ| = {m[f'max_abs_d{key}']:.2e} {si} = {100 * m[f'd{key}_share']:.3g} % "
-                      f"of our peak; allowed {m[f'd{key}_allowed']:.1e} {si}", fontsize="small")
+        dax.set_title(
+            f"max |Δ| = {m[f'max_abs_d{key}']:.2e} {si} = {100 * m[f'd{key}_share']:.3g} % "
+            f"of our peak; allowed {m[f'd{key}_allowed']:.1e} {si}",
+            fontsize="small",
+        )
         decorate(dax, f"MuJoCo − ours, {label} ({dunit})", "t (s)" if last else None)
     return finish(fig)
 
@@ -75,8 +86,15 @@ def dt_study_figure(rows):
     for ax, (key, unit) in zip(axes[0], (("roll", "rad"), ("x", "m"), ("y", "m"))):
         for i, name in enumerate(names):
             pts = sorted((r["dt"], r[f"max_abs_d{key}"]) for r in rows if r["preset"] == name)
-            ax.loglog([1e3 * p[0] for p in pts], [p[1] for p in pts], marker="os^D"[i // 10 % 4],
-                      color=colours(i % 20), ls="-" if i % 2 == 0 else "--", lw=1.2, label=name)
+            ax.loglog(
+                [1e3 * p[0] for p in pts],
+                [p[1] for p in pts],
+                marker="os^D"[i // 10 % 4],
+                color=colours(i % 20),
+                ls="-" if i % 2 == 0 else "--",
+                lw=1.2,
+                label=name,
+            )
         span = np.array([ticks[0], ticks[-1]])
         top = max(r[f"max_abs_d{key}"] for r in rows)
         ax.loglog(span, 2.0 * top * span / span[-1], color="k", ls=":", lw=1.5)

@@ -17,11 +17,18 @@ from matplotlib.patches import Polygon, Rectangle  # noqa: E402
 from .. import kinematics as kin  # noqa: E402
 
 # the study's colours for the two causes it saw (magenta: joint position, blue: joint velocity)
-CAUSE_COLOURS = {"joint-limit": "#d0199f", "velocity-limit": "#1f4fd6", "uav-translation": "#2ca02c",
-                 "ee-error": "#ff7f0e", "singular": "#d62728", "non-finite": "black", "crash": "#8c564b",
-                 "completed": "#7f7f7f"}
+CAUSE_COLOURS = {
+    "joint-limit": "#d0199f",
+    "velocity-limit": "#1f4fd6",
+    "uav-translation": "#2ca02c",
+    "ee-error": "#ff7f0e",
+    "singular": "#d62728",
+    "non-finite": "black",
+    "crash": "#8c564b",
+    "completed": "#7f7f7f",
+}
 JOINT_MARKERS = "os^Dvp"
-UAV_HALF_SPAN = 0.52    # m: DJI S1000 wheelbase 1045 mm / 2 (schematic outline only)
+UAV_HALF_SPAN = 0.52  # m: DJI S1000 wheelbase 1045 mm / 2 (schematic outline only)
 BATTERY_BOX = (0.20, 0.07)  # m, the battery box of docs/assumptions.md (ASSUMPTION)
 
 
@@ -39,8 +46,11 @@ def draw_uam(ax, model, q0, ee_point: str = "ee"):
     green = dict(color="#2ca02c", solid_capstyle="round", zorder=2)
     for side in (-1, 1):
         ax.plot(*np.array([p[0], p[0] + u @ (side * UAV_HALF_SPAN, 0.0)]).T, lw=2.5, **green)
-        ax.plot(*np.array([p[0] + u @ (side * UAV_HALF_SPAN, 0.0), p[0] + u @ (side * UAV_HALF_SPAN, 0.03)]).T,
-                lw=1.5, **green)
+        ax.plot(
+            *np.array([p[0] + u @ (side * UAV_HALF_SPAN, 0.0), p[0] + u @ (side * UAV_HALF_SPAN, 0.03)]).T,
+            lw=1.5,
+            **green,
+        )
         ax.plot(*np.array([p[0] + u @ (side * UAV_HALF_SPAN + d, 0.03) for d in (-0.09, 0.09)]).T, lw=2.5, **green)
     ends = {i: [] for i in range(len(theta))}
     for b in model.bodies:
@@ -63,8 +73,7 @@ def draw_uam(ax, model, q0, ee_point: str = "ee"):
         elif b.mass > 0:
             w, h = BATTERY_BOX
             corner = c[i] - _rot(theta[i]) @ (w / 2, h / 2)
-            ax.add_patch(Rectangle(corner, w, h, angle=math.degrees(theta[i]), fc="0.85", ec="black",
-                                   lw=0.8, zorder=3))
+            ax.add_patch(Rectangle(corner, w, h, angle=math.degrees(theta[i]), fc="0.85", ec="black", lw=0.8, zorder=3))
         if b.mass > 0:
             ax.plot(*c[i], "o", ms=3.5, color="#d62728", zorder=6)  # CoG
     ee = model.point(ee_point)
@@ -86,11 +95,21 @@ def _panel(ax, scan, markers):
         joint = s.joint if s.cause in ("joint-limit", "velocity-limit") else ""
         label = f"{s.cause} {joint}".strip()
         marker = JOINT_MARKERS[markers[joint] % len(JOINT_MARKERS)] if joint else "X"
-        h, = ax.plot(s.x, s.y, marker, ms=6 if joint else 7.5, mfc=CAUSE_COLOURS.get(s.cause, "black"), mec="white", mew=0.5,
-                     ls="none", zorder=7, label=label)
+        (h,) = ax.plot(
+            s.x,
+            s.y,
+            marker,
+            ms=6 if joint else 7.5,
+            mfc=CAUSE_COLOURS.get(s.cause, "black"),
+            mec="white",
+            mew=0.5,
+            ls="none",
+            zorder=7,
+            label=label,
+        )
         handles.setdefault(label, h)
     sx, sy = scan.start
-    h, = ax.plot(sx, sy, "*", ms=12, mfc="#d0199f", mec="black", mew=0.6, ls="none", zorder=8, label="start (EE)")
+    (h,) = ax.plot(sx, sy, "*", ms=12, mfc="#d0199f", mec="black", mew=0.6, ls="none", zorder=8, label="start (EE)")
     handles["start (EE)"] = h
     return handles
 
@@ -107,10 +126,18 @@ def workspace_figure(scans, path, title: str = "Workspace (straight-line scans, 
     """
     names = list(dict.fromkeys(s.scenario for s in scans))
     speeds = list(dict.fromkeys(s.speed for s in scans))
-    fig, axes = plt.subplots(len(speeds), len(names), figsize=(5.6 * len(names), 3.9 * len(speeds) + 0.8),
-                             squeeze=False, sharex=True, sharey=True, layout="constrained")
-    joints = list(dict.fromkeys(s.joint for sc in scans for s in sc.lines
-                                if s.cause in ("joint-limit", "velocity-limit")))
+    fig, axes = plt.subplots(
+        len(speeds),
+        len(names),
+        figsize=(5.6 * len(names), 3.9 * len(speeds) + 0.8),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        layout="constrained",
+    )
+    joints = list(
+        dict.fromkeys(s.joint for sc in scans for s in sc.lines if s.cause in ("joint-limit", "velocity-limit"))
+    )
     markers = {j: k for k, j in enumerate(joints)}
     handles = {}
     for ax in axes.flat:
@@ -128,8 +155,14 @@ def workspace_figure(scans, path, title: str = "Workspace (straight-line scans, 
     for ax in axes[:, 0]:
         ax.set_ylabel("y (m)")
     order = sorted(handles, key=lambda k: (k == "start (EE)", k))
-    fig.legend([handles[k] for k in order], order, loc="outside lower center", ncol=min(len(order), 6),
-               fontsize=9, frameon=False)
+    fig.legend(
+        [handles[k] for k in order],
+        order,
+        loc="outside lower center",
+        ncol=min(len(order), 6),
+        fontsize=9,
+        frameon=False,
+    )
     fig.suptitle(title, fontsize=12)
     fig.savefig(path, dpi=130)
     plt.close(fig)

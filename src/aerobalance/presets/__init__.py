@@ -19,7 +19,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import tomllib
-from functools import lru_cache
+from functools import cache
 from importlib.resources import files
 
 from ..model.core import field_error
@@ -32,13 +32,13 @@ FOLDER = files(__package__)
 PRESET_KEYS = {"section", "description", "extends", "model"}
 
 
-@lru_cache(maxsize=None)
+@cache
 def preset_names() -> list[str]:
     """Every preset, in the order of :file:`index.toml` (chapters 2–4, then the picking presets)."""
     return list(tomllib.loads((FOLDER / "index.toml").read_text())["presets"])
 
 
-@lru_cache(maxsize=None)
+@cache
 def _layer(name: str) -> dict:
     """A preset (or overlay) file with its ``extends`` resolved, not yet a scenario."""
     path = FOLDER.joinpath(*f"{name}.toml".split("/"))
@@ -54,8 +54,9 @@ def _layer(name: str) -> dict:
         out = merged(out, layer)
     out = merged(out, own)
     first = layers[0]
-    out["description"] = out["description"].format(base=bases[0], base_section=first["section"],
-                                                   base_description=first["description"])
+    out["description"] = out["description"].format(
+        base=bases[0], base_section=first["section"], base_description=first["description"]
+    )
     return out
 
 
@@ -80,8 +81,12 @@ def preset(name: str, duration: float = 19.0, **changes) -> Scenario:
     table = copy.deepcopy(_table(name))
     section, description = table.pop("section"), table.pop("description")
     model = table.pop("model")
-    d = {"name": name, "description": f"study §{section}: {description}",
-         "model": model_table(model) if isinstance(model, str) else model, **table}
+    d = {
+        "name": name,
+        "description": f"study §{section}: {description}",
+        "model": model_table(model) if isinstance(model, str) else model,
+        **table,
+    }
     resolved = scenario_from_dict(d)
     fields = {f.name: getattr(resolved, f.name) for f in dataclasses.fields(Scenario)}
     # the sets as written, not as resolved against this model: a changed model resolves its own

@@ -36,11 +36,48 @@ from .paths import flatten, parse_path
 from .record import RECORD, Record
 from .run import SweepOutcome, run_sweep
 from .runs import FAILED, RunPath, clear_start_cache, run_chunk
-from .spec import (DEFAULT_METRICS, MODES, SPECS, Parameter, Run, SweepSpec, build_scenario, load_spec, run_id,
-                   shipped_spec, shipped_specs, spec_from_dict, summary_keys)
+from .spec import (
+    DEFAULT_METRICS,
+    MODES,
+    SPECS,
+    Parameter,
+    Run,
+    SweepSpec,
+    build_scenario,
+    load_spec,
+    run_id,
+    shipped_spec,
+    shipped_specs,
+    spec_from_dict,
+    summary_keys,
+)
 
-__all__ = ["DEFAULT_METRICS", "FAILED", "MODES", "RECORD", "SPECS", "TABLE", "Parameter", "Record", "Run", "RunPath",
-           "SweepOutcome", "SweepSpec", "build_scenario", "clear_start_cache", "default_workers", "flatten",
-           "load_spec", "parse_path", "results_table", "run_chunk", "run_id", "run_sweep", "shipped_spec",
-           "shipped_specs", "spec_from_dict",
-           "summary_keys", "write_table"]
+__all__ = [
+    "DEFAULT_METRICS",
+    "FAILED",
+    "MODES",
+    "RECORD",
+    "SPECS",
+    "TABLE",
+    "Parameter",
+    "Record",
+    "Run",
+    "RunPath",
+    "SweepOutcome",
+    "SweepSpec",
+    "build_scenario",
+    "clear_start_cache",
+    "default_workers",
+    "flatten",
+    "load_spec",
+    "parse_path",
+    "results_table",
+    "run_chunk",
+    "run_id",
+    "run_sweep",
+    "shipped_spec",
+    "shipped_specs",
+    "spec_from_dict",
+    "summary_keys",
+    "write_table",
+]

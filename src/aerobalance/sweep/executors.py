@@ -65,10 +65,16 @@ def local(chunks, job, workers: int):
         return
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+
     ctx = multiprocessing.get_context(_start_method())
     with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_watch_parent) as pool:
-        yield _InFlight(chunks, 2 * workers, lambda chunk: pool.submit(*job.args(chunk)),
-                        lambda pending: wait(pending, return_when=FIRST_COMPLETED), Future.result)
+        yield _InFlight(
+            chunks,
+            2 * workers,
+            lambda chunk: pool.submit(*job.args(chunk)),
+            lambda pending: wait(pending, return_when=FIRST_COMPLETED),
+            Future.result,
+        )
 
 
 @contextmanager
@@ -89,8 +95,13 @@ def ray_tasks(chunks, job, workers: int, address: str | None):
         task = ray.remote(num_cpus=1)(run_chunk)
         base = ray.put(job.base_dict)
         in_flight = 2 * max(workers, int(ray.cluster_resources().get("CPU", workers)))
-        yield _InFlight(chunks, in_flight, lambda chunk: task.remote(base, chunk, job.metrics),
-                        lambda pending: ray.wait(pending, num_returns=1), ray.get)
+        yield _InFlight(
+            chunks,
+            in_flight,
+            lambda chunk: task.remote(base, chunk, job.metrics),
+            lambda pending: ray.wait(pending, num_returns=1),
+            ray.get,
+        )
     finally:
         if started:
             ray.shutdown()

@@ -16,8 +16,7 @@ def results_table(spec: SweepSpec, finished: dict[str, dict]) -> dict[str, list]
     """Columns ``run_id``, the parameter paths, the metrics, ``termination``, ``error``; one row
     per recorded run, in expansion order."""
     metrics = [m for m in spec.metrics if m != "termination"]
-    cols = {"run_id": [], **{p: [] for p in spec.paths}, **{m: [] for m in metrics}, "termination": [],
-            "error": []}
+    cols = {"run_id": [], **{p: [] for p in spec.paths}, **{m: [] for m in metrics}, "termination": [], "error": []}
     for run in spec.runs():
         rec = finished.get(run.run_id)
         if rec is None:
@@ -35,10 +34,12 @@ def write_table(table: dict[str, list], out_dir) -> list[Path]:
     """``results.csv`` (floats written exactly, empty cells for missing values) and ``results.parquet``."""
     import pyarrow as pa
     import pyarrow.parquet as pq
+
     out = Path(out_dir)
     names = list(table)
-    csv_path = write_csv([dict(zip(names, row)) for row in zip(*table.values())], out / f"{TABLE}.csv",
-                         [(k, k, None) for k in names])
+    csv_path = write_csv(
+        [dict(zip(names, row)) for row in zip(*table.values())], out / f"{TABLE}.csv", [(k, k, None) for k in names]
+    )
     pq_path = out / f"{TABLE}.parquet"
     arrays = {}
     for k, col in table.items():

@@ -42,8 +42,12 @@ def walk(d, tokens, path: str, field: str):
             keys = sorted(node) if isinstance(node, dict) else []
             near = difflib.get_close_matches(tok, keys, n=3, cutoff=0.5)
             hint = f"nearest: {', '.join(near)}; " if near else ""
-            raise field_error(field, f"a field of the base scenario ('{tok}' is not in "
-                              f"{where or 'the scenario'}; {hint}valid: {', '.join(keys) or 'none'})", path)
+            raise field_error(
+                field,
+                f"a field of the base scenario ('{tok}' is not in "
+                f"{where or 'the scenario'}; {hint}valid: {', '.join(keys) or 'none'})",
+                path,
+            )
         if last:
             return node, tok
         node = node[tok]

@@ -28,9 +28,16 @@ class SweepOutcome:
     invocation: int
 
 
-def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | None = None,
-              address: str | None = None, chunk_size: int | None = None, progress: bool = True,
-              plots: bool = True) -> SweepOutcome:
+def run_sweep(
+    spec: SweepSpec,
+    out_dir,
+    executor: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    chunk_size: int | None = None,
+    progress: bool = True,
+    plots: bool = True,
+) -> SweepOutcome:
     """Run every run of ``spec`` not yet in ``out_dir``'s record, then rebuild the tables.
 
     Parameters
@@ -44,6 +51,7 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
         Runs per batch call; default up to 16, smaller so that every worker gets chunks.
     """
     from tqdm import tqdm
+
     if executor not in ("local", "ray"):
         raise field_error("executor", "'local' or 'ray'", executor)
     workers = default_workers() if workers is None else workers
@@ -56,16 +64,30 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
     finished = record.finished(spec.metrics)
     todo = [r for r in runs if r.run_id not in finished]
     size = chunk_size or max(1, min(16, math.ceil(len(todo) / (4 * workers))))
-    chunks = [[(r.index, r.run_id, r.values) for r in todo[i:i + size]] for i in range(0, len(todo), size)]
+    chunks = [[(r.index, r.run_id, r.values) for r in todo[i : i + size]] for i in range(0, len(todo), size)]
     job = Job(spec.base_dict, spec.metrics)
     invocation = record.next_invocation()
-    record.append([{"event": "start", "invocation": invocation, "sweep": spec.name, "base_hash": spec.base_hash,
-                    "total": len(runs), "pending": len(todo), "executor": executor, "workers": workers,
-                    "time": time.strftime("%Y-%m-%dT%H:%M:%S%z")}])
+    record.append(
+        [
+            {
+                "event": "start",
+                "invocation": invocation,
+                "sweep": spec.name,
+                "base_hash": spec.base_hash,
+                "total": len(runs),
+                "pending": len(todo),
+                "executor": executor,
+                "workers": workers,
+                "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            }
+        ]
+    )
     executing = local(chunks, job, workers) if executor == "local" else ray_tasks(chunks, job, workers, address)
     computed = 0
-    with executing as stream, tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run",
-                                   desc=spec.name, disable=not progress) as bar:
+    with (
+        executing as stream,
+        tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run", desc=spec.name, disable=not progress) as bar,
+    ):
         for records in stream:
             for rec in records:
                 rec["invocation"] = invocation
@@ -77,6 +99,7 @@ def run_sweep(spec: SweepSpec, out_dir, executor: str = "local", workers: int | 
     (out / "sweep_base.toml").write_text(spec.base.to_toml())
     if plots:
         from ..plotting.sweep import sweep_figures
+
         files += sweep_figures(table, spec.paths, spec.metrics, out / "figures", title=spec.name)
     failed = sum(t == FAILED for t in table["termination"])
     lock.release()

@@ -16,6 +16,7 @@ _START_CACHE_SIZE = 4096
 def _start(scenario) -> np.ndarray:
     """:func:`solve_start`, cached on the fields it reads (runs that only change gains share it)."""
     from ..simulate import solve_start
+
     key = (scenario.model, scenario.laws, scenario.start, scenario.bodies, scenario.ee_point)
     if key not in _STARTS:
         if len(_STARTS) >= _START_CACHE_SIZE:
@@ -38,9 +39,9 @@ class RunPath:
     def __init__(self, metrics, lap=None):
         from ..results import DYNAMICS_METRICS
         from ..simulate import Runner
+
         self.lap = lap or (lambda stage: None)
-        self.runner = Runner(inverse_dynamics=any(m in DYNAMICS_METRICS for m in metrics), start=_start,
-                             lap=self.lap)
+        self.runner = Runner(inverse_dynamics=any(m in DYNAMICS_METRICS for m in metrics), start=_start, lap=self.lap)
 
     def summary(self, base_dict: dict, values: dict) -> dict:
         """The flattened summary of the base scenario with ``values`` applied."""

@@ -80,8 +80,7 @@ class SweepSpec:
         columns = [p.values for p in self.parameters]
         combos = itertools.product(*columns) if self.mode == "grid" else zip(*columns)
         base = self.base_hash
-        return [Run(i, run_id(base, self.paths, combo), dict(zip(self.paths, combo)))
-                for i, combo in enumerate(combos)]
+        return [Run(i, run_id(base, self.paths, combo), dict(zip(self.paths, combo))) for i, combo in enumerate(combos)]
 
     def scenario(self, values: dict):
         """The base scenario with ``{path: value}`` applied, validated by ``scenario_from_dict``."""
@@ -97,6 +96,7 @@ def run_id(base_hash: str, paths, values) -> str:
 def build_scenario(base_dict: dict, values: dict):
     """Apply ``{path: value}`` to a copy of a scenario dict and rebuild the scenario from it."""
     from ..scenario import scenario_from_dict
+
     return scenario_from_dict(applied(base_dict, values))
 
 
@@ -146,8 +146,8 @@ def _expand(field: str, d: dict, current) -> tuple:
 def _base_scenario(base, duration, root: Path):
     from ..presets import preset, preset_names
     from ..scenario import load
-    if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float))
-                                 or duration <= 0):
+
+    if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float)) or duration <= 0):
         raise field_error("duration", "> 0 s", duration)
     if not isinstance(base, str) or not base:
         raise field_error("base", f"a preset ({', '.join(preset_names())}) or a scenario .toml path", base)
@@ -165,6 +165,7 @@ def _base_scenario(base, duration, root: Path):
 def summary_keys(scenario) -> list[str]:
     """The scalar summary keys a run of ``scenario`` reports (from a 10-step probe run)."""
     from ..simulate import simulate
+
     return list(flatten(simulate(scenario.replace(duration=10 * scenario.dt)).summary))
 
 
@@ -197,8 +198,9 @@ def spec_from_dict(d: dict, root: Path = Path("."), name: str = "sweep") -> Swee
         params.append(Parameter(path, _expand(field, t, node[key])))
     schema.check_run_count(mode, [len(p.values) for p in params])
     if mode == "zip" and len({len(p.values) for p in params}) > 1:
-        raise field_error("mode", "'grid' or parameters of equal length for 'zip'",
-                          {p.path: len(p.values) for p in params})
+        raise field_error(
+            "mode", "'grid' or parameters of equal length for 'zip'", {p.path: len(p.values) for p in params}
+        )
     metrics = d.get("metrics", list(DEFAULT_METRICS))
     if not isinstance(metrics, list) or not metrics or not all(isinstance(m, str) for m in metrics):
         raise field_error("metrics", "a non-empty list of summary keys", metrics)
@@ -206,12 +208,22 @@ def spec_from_dict(d: dict, root: Path = Path("."), name: str = "sweep") -> Swee
     for i, m in enumerate(metrics):
         if m not in known:
             near = difflib.get_close_matches(m, known, n=3, cutoff=0.5)
-            raise field_error(f"metrics[{i}]", f"a scalar summary key (nearest: {', '.join(near) or 'none'}; "
-                              f"valid: {', '.join(known)})", m)
+            raise field_error(
+                f"metrics[{i}]",
+                f"a scalar summary key (nearest: {', '.join(near) or 'none'}; valid: {', '.join(known)})",
+                m,
+            )
     if "termination" not in metrics:
         metrics = metrics + ["termination"]
-    return SweepSpec(name=d.get("name", name), base=base, base_dict=base_dict, parameters=tuple(params),
-                     mode=mode, metrics=tuple(dict.fromkeys(metrics)), description=d.get("description", ""))
+    return SweepSpec(
+        name=d.get("name", name),
+        base=base,
+        base_dict=base_dict,
+        parameters=tuple(params),
+        mode=mode,
+        metrics=tuple(dict.fromkeys(metrics)),
+        description=d.get("description", ""),
+    )
 
 
 def shipped_specs() -> list[str]:

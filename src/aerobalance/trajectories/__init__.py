@@ -14,5 +14,17 @@ from .line import Line
 from .picking import Picking
 from .registry import ENTRY_POINT_GROUP, register_trajectory, trajectory_class, trajectory_from_dict, trajectory_types
 
-__all__ = ["ENTRY_POINT_GROUP", "FigureEight", "Hold", "Line", "Picking", "Trajectory", "check_trajectory",
-           "quintic", "register_trajectory", "trajectory_class", "trajectory_from_dict", "trajectory_types"]
+__all__ = [
+    "ENTRY_POINT_GROUP",
+    "FigureEight",
+    "Hold",
+    "Line",
+    "Picking",
+    "Trajectory",
+    "check_trajectory",
+    "quintic",
+    "register_trajectory",
+    "trajectory_class",
+    "trajectory_from_dict",
+    "trajectory_types",
+]

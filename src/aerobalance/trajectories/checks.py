@@ -16,15 +16,15 @@ import tomllib
 import numpy as np
 import tomli_w
 
-START_TOL = 1e-12    # m: the offset at t = 0 (the start point is the balanced start)
-FD_STEP = 1e-5       # s: central-difference step. For f' Lipschitz, |(f(t+h) - f(t-h))/2h - f'(t)|
-                     # <= h/2 max|f''|, with f'' estimated from the sampled f' itself
-FD_RTOL = 1e-6       # plus this fraction of the compared derivative's largest magnitude (round-off)
-FD_ATOL = 1e-12      # m/s or m/s²
-SAMPLES = 2001       # points of the checked grid on [0, duration]
-REFINE = 10          # a continuous derivative's largest step between samples shrinks with the grid…
-SHRINK = 3.0         # …by at least this factor when the grid is REFINE times finer (a jump does not)
-JUMP_ATOL = 1e-9     # below this a step counts as no step at all
+START_TOL = 1e-12  # m: the offset at t = 0 (the start point is the balanced start)
+FD_STEP = 1e-5  # s: central-difference step. For f' Lipschitz, |(f(t+h) - f(t-h))/2h - f'(t)|
+# <= h/2 max|f''|, with f'' estimated from the sampled f' itself
+FD_RTOL = 1e-6  # plus this fraction of the compared derivative's largest magnitude (round-off)
+FD_ATOL = 1e-12  # m/s or m/s²
+SAMPLES = 2001  # points of the checked grid on [0, duration]
+REFINE = 10  # a continuous derivative's largest step between samples shrinks with the grid…
+SHRINK = 3.0  # …by at least this factor when the grid is REFINE times finer (a jump does not)
+JUMP_ATOL = 1e-9  # below this a step counts as no step at all
 
 
 def _fail(traj, what: str) -> None:
@@ -51,6 +51,7 @@ def check_trajectory(trajectory) -> None:
     the TOML table round-trips through :func:`aerobalance.trajectories.trajectory_from_dict`.
     """
     from .registry import trajectory_from_dict
+
     traj = trajectory() if isinstance(trajectory, type) else trajectory
     T = traj.duration
     if isinstance(T, bool) or not isinstance(T, (int, float)) or not (math.isfinite(T) and T > 0):
@@ -77,11 +78,14 @@ def check_trajectory(trajectory) -> None:
         if err > FD_STEP / 2 * slope + FD_RTOL * np.abs(want).max() + FD_ATOL:
             k = int(np.abs(fd - want).max(axis=1).argmax())
             _fail(traj, f"{name} differs from the central difference by {err:.3g} (at t = {inner[k]:.6g} s)")
-    for order, name in ((1, "velocity"), (2, "acceleration"))[:traj.continuity]:
+    for order, name in ((1, "velocity"), (2, "acceleration"))[: traj.continuity]:
         coarse, fine = _largest_step(traj, order, SAMPLES), _largest_step(traj, order, REFINE * (SAMPLES - 1) + 1)
         if fine > JUMP_ATOL and fine > coarse / SHRINK:
-            _fail(traj, f"claims C^{traj.continuity} but its {name} jumps (largest step {fine:.3g} "
-                  f"on a {REFINE}x finer grid, {coarse:.3g} before)")
+            _fail(
+                traj,
+                f"claims C^{traj.continuity} but its {name} jumps (largest step {fine:.3g} "
+                f"on a {REFINE}x finer grid, {coarse:.3g} before)",
+            )
     table = tomllib.loads(tomli_w.dumps({"trajectory": traj.to_dict()}))["trajectory"]
     back = trajectory_from_dict(table)
     if back != traj:

@@ -49,6 +49,11 @@ class FigureEight(Trajectory):
         ddth = 2 * math.pi * dds / self.period**2
         pos = np.stack([self.ax * np.sin(th), self.ay * np.sin(2 * th)], axis=1)
         vel = np.stack([self.ax * np.cos(th) * dth, 2 * self.ay * np.cos(2 * th) * dth], axis=1)
-        acc = np.stack([self.ax * (np.cos(th) * ddth - np.sin(th) * dth**2),
-                        2 * self.ay * (np.cos(2 * th) * ddth - 2 * np.sin(2 * th) * dth**2)], axis=1)
+        acc = np.stack(
+            [
+                self.ax * (np.cos(th) * ddth - np.sin(th) * dth**2),
+                2 * self.ay * (np.cos(2 * th) * ddth - 2 * np.sin(2 * th) * dth**2),
+            ],
+            axis=1,
+        )
         return pos, vel, acc

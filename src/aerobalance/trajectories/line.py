@@ -57,12 +57,12 @@ class Line(Trajectory):
             self._positive(name)
 
     @classmethod
-    def slow(cls, direction_deg: float = 0.0, time: float = 30.0) -> "Line":
+    def slow(cls, direction_deg: float = 0.0, time: float = 30.0) -> Line:
         """The study's slow profile: v = 0.10 m/s reached in T_a = 2 s."""
         return cls(direction_deg, time=time, **SLOW)
 
     @classmethod
-    def fast(cls, direction_deg: float = 0.0, time: float = 30.0) -> "Line":
+    def fast(cls, direction_deg: float = 0.0, time: float = 30.0) -> Line:
         """The study's fast profile: v = 0.20 m/s reached in T_a = 1 s."""
         return cls(direction_deg, time=time, **FAST)
 

@@ -23,9 +23,17 @@ DEFAULT_LIFT_RISE = 0.5 * 9.81 / 1000.0
 def _hermite5(h, start, end):
     """Coefficients c0…c5 (ascending powers of t − t₀) of the quintic on [0, h] that matches
     (s, ṡ, s̈) = ``start`` at 0 and ``end`` at h: the one join that keeps s C² on both sides."""
-    m = np.array([[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 2, 0, 0, 0],
-                  [1, h, h**2, h**3, h**4, h**5], [0, 1, 2 * h, 3 * h**2, 4 * h**3, 5 * h**4],
-                  [0, 0, 2, 6 * h, 12 * h**2, 20 * h**3]], float)
+    m = np.array(
+        [
+            [1, 0, 0, 0, 0, 0],
+            [0, 1, 0, 0, 0, 0],
+            [0, 0, 2, 0, 0, 0],
+            [1, h, h**2, h**3, h**4, h**5],
+            [0, 1, 2 * h, 3 * h**2, 4 * h**3, 5 * h**4],
+            [0, 0, 2, 6 * h, 12 * h**2, 20 * h**3],
+        ],
+        float,
+    )
     return np.linalg.solve(m, np.concatenate([start, end]))
 
 
@@ -79,21 +87,29 @@ class Picking(Trajectory):
         for name in ("grasp_time", "lift_time", "total_time", "lift_rise", "retreat"):
             self._positive(name)
         a = self.approach
-        if (len(a) != 2 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in a)
-                or not a[1] < 0):
+        if len(a) != 2 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in a) or not a[1] < 0:
             raise field_error("trajectory.approach", "two finite numbers (m), the second < 0", a)
         if not self.grasp_time < self.lift_time < self.total_time:
-            raise field_error("trajectory.lift_time", f"in ({self.grasp_time}, {self.total_time}) s "
-                              "(between grasp_time and total_time)", self.lift_time)
+            raise field_error(
+                "trajectory.lift_time",
+                f"in ({self.grasp_time}, {self.total_time}) s (between grasp_time and total_time)",
+                self.lift_time,
+            )
         if self._slow_distance() >= self.retreat * self._length():
-            raise field_error("trajectory.lift_rise", f"< {self.retreat * abs(a[1]):.4g} m (the rise "
-                              "of the whole retreat)", self.lift_rise)
+            raise field_error(
+                "trajectory.lift_rise",
+                f"< {self.retreat * abs(a[1]):.4g} m (the rise of the whole retreat)",
+                self.lift_rise,
+            )
         # the fast piece must not reverse (a velocity below zero would push the payload back down)
         t = np.linspace(0.0, self.total_time - self.lift_time, 2001)
         v = np.polyval(np.polyder(self._fast()[::-1]), t)
         if v.min() < -1e-12:
-            raise field_error("trajectory.lift_time", "a value whose fast retreat does not reverse "
-                              "(change lift_time, lift_rise or retreat)", self.lift_time)
+            raise field_error(
+                "trajectory.lift_time",
+                "a value whose fast retreat does not reverse (change lift_time, lift_rise or retreat)",
+                self.lift_time,
+            )
 
     @property
     def duration(self):

@@ -13,7 +13,6 @@ See docs/extending.md ("Adding a trajectory") for the contract and a complete ex
 
 from __future__ import annotations
 
-
 from ..entry_points import EntryPointGroup
 from ..model.core import field_error
 from ..model.io import dataclass_from_dict
@@ -42,8 +41,9 @@ def register_trajectory(cls: type[Trajectory]) -> type[Trajectory]:
         raise field_error(f"{cls.__name__}.type", "a non-empty string (the TOML type)", name)
     held = _REGISTRY.get(name)
     if held is not None and held is not cls:
-        raise field_error(f"{cls.__name__}.type", f"a type not already registered (by {held.__module__}."
-                          f"{held.__qualname__})", name)
+        raise field_error(
+            f"{cls.__name__}.type", f"a type not already registered (by {held.__module__}.{held.__qualname__})", name
+        )
     _REGISTRY[name] = cls
     return cls
 

@@ -51,8 +51,10 @@ def coordinate_names(model: Model) -> tuple[str, ...]:
     """MuJoCo joint (and actuator) names in our ``q`` order: the base, then ``q_m``."""
     names = base_joint_names(model) + model.joint_names
     if len(set(names)) != len(names):
-        raise ValueError(f"joint names: the base coordinates are named {base_joint_names(model)}; "
-                         f"a model joint may not reuse them, got {list(model.joint_names)}")
+        raise ValueError(
+            f"joint names: the base coordinates are named {base_joint_names(model)}; "
+            f"a model joint may not reuse them, got {list(model.joint_names)}"
+        )
     return names
 
 
@@ -63,9 +65,9 @@ def regularized(model: Model) -> Model:
     original is bounded separately (tests/test_crosscheck.py).
     """
     bodies = tuple(
-        replace(b, mass=max(b.mass, MIN_VALUE), inertia=max(b.inertia, MIN_VALUE))
-        if b.joint.type != "fixed" else b
-        for b in model.bodies)
+        replace(b, mass=max(b.mass, MIN_VALUE), inertia=max(b.inertia, MIN_VALUE)) if b.joint.type != "fixed" else b
+        for b in model.bodies
+    )
     return model.replace(bodies=bodies)
 
 
@@ -82,14 +84,20 @@ def _inertial(parent: ET.Element, mass: float, inertia: float, com) -> None:
     # Motion is in x-y and rotation about z only, so with the principal axes on the body axes
     # only I_zz enters the dynamics (ω ∥ z: I ω = I_zz ω, ω × I ω = 0). I_xx = I_yy = I_zz
     # satisfies MuJoCo's triangle inequality A + B ≥ C (a tiny value would not) and changes nothing.
-    ET.SubElement(parent, "inertial", pos=_num(com[0], com[1], 0.0), mass=repr(float(mass)),
-                  diaginertia=_num(inertia, inertia, inertia))
+    ET.SubElement(
+        parent,
+        "inertial",
+        pos=_num(com[0], com[1], 0.0),
+        mass=repr(float(mass)),
+        diaginertia=_num(inertia, inertia, inertia),
+    )
 
 
 def _segment(parent: ET.Element, end) -> None:
     if math.hypot(end[0], end[1]) > 1e-9:  # MuJoCo rejects zero-length capsules
-        ET.SubElement(parent, "geom", type="capsule", size=repr(_VISUAL_RADIUS),
-                      fromto=_num(0.0, 0.0, 0.0, end[0], end[1], 0.0))
+        ET.SubElement(
+            parent, "geom", type="capsule", size=repr(_VISUAL_RADIUS), fromto=_num(0.0, 0.0, 0.0, end[0], end[1], 0.0)
+        )
 
 
 def _decorate(elem: ET.Element, model: Model, name: str, mass: float, com) -> None:
@@ -99,11 +107,18 @@ def _decorate(elem: ET.Element, model: Model, name: str, mass: float, com) -> No
     for p in model.points:
         if p.body == name:
             _segment(elem, p.position)
-            ET.SubElement(elem, "site", name=p.name, pos=_num(p.position[0], p.position[1], 0.0),
-                          size=repr(1.5 * _VISUAL_RADIUS))
+            ET.SubElement(
+                elem, "site", name=p.name, pos=_num(p.position[0], p.position[1], 0.0), size=repr(1.5 * _VISUAL_RADIUS)
+            )
     if mass > 0.0:
-        ET.SubElement(elem, "geom", type="sphere", size=repr(2.0 * _VISUAL_RADIUS),
-                      pos=_num(com[0], com[1], 0.0), rgba="0.9 0.4 0.1 1")
+        ET.SubElement(
+            elem,
+            "geom",
+            type="sphere",
+            size=repr(2.0 * _VISUAL_RADIUS),
+            pos=_num(com[0], com[1], 0.0),
+            rgba="0.9 0.4 0.1 1",
+        )
 
 
 def to_mjcf(model: Model, timestep: float = 5e-4, integrator: str = "RK4") -> str:
@@ -132,8 +147,9 @@ def to_mjcf(model: Model, timestep: float = 5e-4, integrator: str = "RK4") -> st
 
     root = ET.Element("mujoco", model=model.name)
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
-    option = ET.SubElement(root, "option", timestep=repr(float(timestep)), integrator=integrator,
-                           gravity=_num(0.0, -model.gravity, 0.0))
+    option = ET.SubElement(
+        root, "option", timestep=repr(float(timestep)), integrator=integrator, gravity=_num(0.0, -model.gravity, 0.0)
+    )
     ET.SubElement(option, "flag", contact="disable")
     default = ET.SubElement(root, "default")
     ET.SubElement(default, "geom", contype="0", conaffinity="0", rgba="0.3 0.5 0.8 1")
@@ -151,8 +167,9 @@ def to_mjcf(model: Model, timestep: float = 5e-4, integrator: str = "RK4") -> st
     elems = {model.base.name: uav}
     for b in reg.bodies:  # topological order: the parent element exists
         j = b.joint
-        elem = ET.SubElement(elems[b.parent], "body", name=b.name,
-                             pos=_num(j.origin[0], j.origin[1], 0.0), quat=_zquat(j.angle))
+        elem = ET.SubElement(
+            elems[b.parent], "body", name=b.name, pos=_num(j.origin[0], j.origin[1], 0.0), quat=_zquat(j.angle)
+        )
         if j.type == "revolute":
             ET.SubElement(elem, "joint", name=j.name, type="hinge", axis="0 0 1")
         elif j.type == "prismatic":
@@ -193,8 +210,10 @@ def joint_qpos_indices(model: Model, mj_model: mujoco.MjModel | None = None) -> 
     if mj_model is None:
         mj_model = to_mujoco(model)
     if mj_model.nq != len(names) or mj_model.nv != len(names):
-        raise ValueError(f"mj_model: must have nq = nv = {len(names)} (from to_mjcf(model)), "
-                         f"got nq = {mj_model.nq}, nv = {mj_model.nv}")
+        raise ValueError(
+            f"mj_model: must have nq = nv = {len(names)} (from to_mjcf(model)), "
+            f"got nq = {mj_model.nq}, nv = {mj_model.nv}"
+        )
     qpos = np.array([mj_model.joint(n).qposadr[0] for n in names], dtype=np.int64)
     dof = np.array([mj_model.joint(n).dofadr[0] for n in names], dtype=np.int64)
     assert np.array_equal(qpos, dof), "hinge and slide joints have equal qpos and dof addresses"

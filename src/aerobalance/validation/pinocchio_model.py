@@ -76,8 +76,10 @@ def to_pinocchio(model: Model) -> PinocchioModel:
     b = model.base.name
     base_names = (f"{b}_x", f"{b}_y", f"{b}_roll")
     if set(base_names) & set(model.joint_names):
-        raise ValueError(f"joint names: the base coordinates are named {base_names}; a model joint "
-                         f"may not reuse them, got {list(model.joint_names)}")
+        raise ValueError(
+            f"joint names: the base coordinates are named {base_names}; a model joint "
+            f"may not reuse them, got {list(model.joint_names)}"
+        )
     pm = pin.Model()
     pm.name = model.name
     pm.gravity = pin.Motion(np.array([0.0, -model.gravity, 0.0]), np.zeros(3))
@@ -109,8 +111,7 @@ def to_pinocchio(model: Model) -> PinocchioModel:
         jid, place, frame = where[p.body]
         local = place * pin.SE3(np.eye(3), np.array([p.position[0], p.position[1], 0.0]))
         # append_inertia=False: a point adds no mass
-        points[p.name] = pm.addFrame(pin.Frame(p.name, jid, frame, local, pin.FrameType.OP_FRAME),
-                                     False)
+        points[p.name] = pm.addFrame(pin.Frame(p.name, jid, frame, local, pin.FrameType.OP_FRAME), False)
     joints = [pm.getJointId(n) for n in base_names + model.joint_names]
     idx = np.array([pm.idx_qs[j] for j in joints], dtype=np.int64)
     assert np.array_equal(idx, [pm.idx_vs[j] for j in joints])  # one dof per joint

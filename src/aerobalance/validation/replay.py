@@ -123,8 +123,16 @@ def replay_mjcf(model: Model, timestep: float, integrator: str) -> str:
     actuators = root.find("actuator")
     _, y_name, roll_name = mjcf.base_joint_names(model)
     for name, joint in (("integral_y", y_name), ("integral_roll", roll_name)):
-        ET.SubElement(actuators, "general", name=name, joint=joint, dyntype="integrator",
-                      gaintype="fixed", gainprm="0", biastype="none")
+        ET.SubElement(
+            actuators,
+            "general",
+            name=name,
+            joint=joint,
+            dyntype="integrator",
+            gaintype="fixed",
+            gainprm="0",
+            biastype="none",
+        )
     ET.indent(root)
     return ET.tostring(root, encoding="unicode") + "\n"
 
@@ -147,8 +155,7 @@ def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, ctrl, Mbb, rhs
     am = np.empty(n - 3)
     for i in range(3, n):
         d = idx[i]
-        am[i - 3] = (ref[2, j, i - 3] + gains[9] * (ref[1, j, i - 3] - qvel[d])
-                     + gains[8] * (ref[0, j, i - 3] - qpos[d]))
+        am[i - 3] = ref[2, j, i - 3] + gains[9] * (ref[1, j, i - 3] - qvel[d]) + gains[8] * (ref[0, j, i - 3] - qpos[d])
     # base rows: M_bb a_b = F_b − h_b − M_bm a_m
     for r in range(3):
         dr = idx[r]
@@ -184,8 +191,9 @@ def _substep(dt: float, timestep: float) -> tuple[float, int]:
     return dt / per, per
 
 
-def replay(result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Model | None = None,
-           until: float | None = None) -> Replay:
+def replay(
+    result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Model | None = None, until: float | None = None
+) -> Replay:
     """Replay a finished run in MuJoCo and compare the UAV's x, y and roll.
 
     Parameters
@@ -212,8 +220,7 @@ def replay(result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Mod
     scenario = result.scenario
     model = result.model if model is None else model
     if model.joint_names != result.model.joint_names:
-        raise field_error("model.joints", f"the run's joints {list(result.model.joint_names)}",
-                          list(model.joint_names))
+        raise field_error("model.joints", f"the run's joints {list(result.model.joint_names)}", list(model.joint_names))
     dt = scenario.dt
     h, per = _substep(dt, timestep)
     mjm = mujoco.MjModel.from_xml_string(replay_mjcf(model, h, integrator))
@@ -242,9 +249,20 @@ def replay(result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Mod
     cs = compile_scenario(scenario, result.q0)
     ctrl = scenario.controller
     wn = OMEGA_TRACK
-    gains = np.array([cs.par[K.P_FF_MASS] * model.gravity, ctrl.altitude.kp, ctrl.altitude.kd,
-                      ctrl.altitude.ki, ctrl.roll.kp, ctrl.roll.kd, ctrl.roll.ki, result.q0[1],
-                      wn * wn, 2.0 * wn])
+    gains = np.array(
+        [
+            cs.par[K.P_FF_MASS] * model.gravity,
+            ctrl.altitude.kp,
+            ctrl.altitude.kd,
+            ctrl.altitude.ki,
+            ctrl.roll.kp,
+            ctrl.roll.kd,
+            ctrl.roll.ki,
+            result.q0[1],
+            wn * wn,
+            2.0 * wn,
+        ]
+    )
 
     payload = None
     if np.any(ours["payload_fx"]) or np.any(ours["payload_fy"]):
@@ -291,15 +309,26 @@ def replay(result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Mod
         mujoco.set_mjcb_control(None)
 
     q = out[:, idx]
-    rep = Replay(t=t.copy(), x=q[:, 0], y=q[:, 1], roll=q[:, 2],
-                 ours={k: ours[k].copy() for k in ("x", "y", "roll")},
-                 joints={n: q[:, 3 + i] for i, n in enumerate(names)})
+    rep = Replay(
+        t=t.copy(),
+        x=q[:, 0],
+        y=q[:, 1],
+        roll=q[:, 2],
+        ours={k: ours[k].copy() for k in ("x", "y", "roll")},
+        joints={n: q[:, 3 + i] for i, n in enumerate(names)},
+    )
     rep.metrics = compare(rep, result.q0, dt)
-    rep.metrics.update(timestep=h, integrator=integrator, dt=dt, steps=int(n_samples),
-                       simulated_time=float(t[-1]) if n_samples else 0.0,
-                       termination=result.termination, run_end=float(result.t[-1]), scenario=scenario.name,
-                       joint_tracking_by_joint={n: float(np.max(np.abs(rep.joints[n] - ours[n])))
-                                                for n in names})
+    rep.metrics.update(
+        timestep=h,
+        integrator=integrator,
+        dt=dt,
+        steps=int(n_samples),
+        simulated_time=float(t[-1]) if n_samples else 0.0,
+        termination=result.termination,
+        run_end=float(result.t[-1]),
+        scenario=scenario.name,
+        joint_tracking_by_joint={n: float(np.max(np.abs(rep.joints[n] - ours[n]))) for n in names},
+    )
     rep.metrics["joint_tracking_error"] = max(rep.metrics["joint_tracking_by_joint"].values(), default=0.0)
     rep.metrics["passed"] = rep.metrics["passed"] and rep.metrics["joint_tracking_error"] <= TRACKING_TOL
     return rep
@@ -334,8 +363,11 @@ def compare(rep: Replay, q0, dt: float) -> dict:
     """Differences of MuJoCo's x, y, roll from ours: max, share of our peak, allowed, passed."""
     m = {}
     ok = True
-    for key, ref, floor in (("roll", 0.0, FLOOR_ROLL), ("x", q0[0], FLOOR_TRANSLATION),
-                            ("y", q0[1], FLOOR_TRANSLATION)):
+    for key, ref, floor in (
+        ("roll", 0.0, FLOOR_ROLL),
+        ("x", q0[0], FLOOR_TRANSLATION),
+        ("y", q0[1], FLOOR_TRANSLATION),
+    ):
         ours = rep.ours[key]
         diff = float(np.max(np.abs(getattr(rep, key) - ours)))
         peak = float(np.max(np.abs(ours - ref)))

@@ -42,6 +42,31 @@ def base_and_joint_forces(scenario, data) -> np.ndarray:
     return np.column_stack([-u1 * np.sin(phi), u1 * np.cos(phi), u2, data[:, NCOL + 3 * n : NCOL + 4 * n]])
 
 
+MUJOCO_STEPS = 1000
+
+
+def mujoco_us_per_step(scenario, timed: dict, repeat: int = 5) -> dict:
+    """MuJoCo's µs per step for the same model and forces (Euler and RK4), and each as a ratio to
+    ours (``timed``: :func:`time_scenario`'s result). Open loop: MuJoCo gets our run's thrust, roll
+    torque and joint torques per step over the first second (an open-loop replay drifts off and
+    diverges later; the cost per step does not depend on the horizon)."""
+    from .validation.rollout import rollout_seconds
+
+    controls = base_and_joint_forces(scenario, timed["data"])[:MUJOCO_STEPS]
+    cs = timed["compiled"]
+    start = np.concatenate([cs.qb0, cs.qm0])
+    out = {}
+    for integrator in ("Euler", "RK4"):
+        us = (
+            rollout_seconds(scenario.model, start, controls, scenario.dt, integrator, repeat=repeat)
+            / len(controls)
+            * 1e6
+        )
+        out[f"mj_{integrator.lower()}"] = us
+        out[f"{integrator.lower()}_ratio"] = us / timed["us_per_step"]
+    return out
+
+
 def _cpu_seconds() -> float:
     """CPU time of this process and of its finished children (a sweep pool's workers)."""
     import resource

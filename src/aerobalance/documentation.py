@@ -362,14 +362,28 @@ def dt_study_table(runs: StudyRuns) -> str:
 
 
 def speed_block() -> str:
-    """Our µs per simulated step for every preset (19 s figure-eight, best of 5), with the machine and date."""
-    from .bench import time_scenario
+    """Our µs per simulated step for every preset (19 s figure-eight, best of 5) and, in the same
+    run, MuJoCo's for the same model and forces as a ratio, with the machine and date."""
+    from .bench import mujoco_us_per_step, time_scenario
     from .presets import preset, preset_names
 
     rows = []
     for name in preset_names():
-        t = time_scenario(preset(name, duration=19.0), repeat=5)
-        rows.append([name, t["steps"], f"{t['us_per_step']:.3f}", f"{1e3 * t['us_per_step'] * t['steps'] * 1e-6:.1f}"])
+        scenario = preset(name, duration=19.0)
+        t = time_scenario(scenario, repeat=5)
+        mj = mujoco_us_per_step(scenario, t, repeat=5)
+        rows.append(
+            [
+                name,
+                t["steps"],
+                f"{t['us_per_step']:.3f}",
+                f"{1e3 * t['us_per_step'] * t['steps'] * 1e-6:.1f}",
+                f"{mj['mj_euler']:.2f}",
+                f"{mj['euler_ratio']:.1f}×",
+                f"{mj['mj_rk4']:.2f}",
+                f"{mj['rk4_ratio']:.1f}×",
+            ]
+        )
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     machine = (
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (load average {load:.1f}), "
@@ -377,9 +391,19 @@ def speed_block() -> str:
     )
     head = (
         f"Measured by `aerobalance docs --speed` (the benchmark's `time_scenario`, best of 5) on {machine}, "
-        f"{datetime.date.today().isoformat()}; `aerobalance bench` adds MuJoCo's rollout of the same models.\n\n"
+        f"{datetime.date.today().isoformat()}; MuJoCo: its own C rollout of the same models with our run's forces.\n\n"
     )
-    return head + "\n".join(markdown_table(Table(["preset", "steps", "µs per step", "ms per run"], rows)))
+    columns = [
+        "preset",
+        "steps",
+        "µs per step",
+        "ms per run",
+        "MuJoCo Euler µs",
+        "Euler / ours",
+        "MuJoCo RK4 µs",
+        "RK4 / ours",
+    ]
+    return head + "\n".join(markdown_table(Table(columns, rows)))
 
 
 # block name -> its body from the runs

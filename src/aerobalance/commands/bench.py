@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from . import seconds
 
-MUJOCO_STEPS = 1000
 # (key, header, format) of a row of the per-preset table (aerobalance.tables)
 COLUMNS = (
     ("preset", "preset", None),
@@ -94,9 +93,7 @@ def bench(args) -> int:
         return bench_sweep(args)
     import time
 
-    import numpy as np
-
-    from ..bench import base_and_joint_forces, time_scenario
+    from ..bench import mujoco_us_per_step, time_scenario
     from ..presets import preset, preset_names
     from ..tables import header, row
 
@@ -106,8 +103,6 @@ def bench(args) -> int:
     print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")
     columns = COLUMNS
     if not args.no_mujoco:
-        from ..validation.rollout import rollout_seconds
-
         columns += MUJOCO_COLUMNS
     print(header(columns))
     # ours for every preset first: MuJoCo's rollout leaves threads that would slow what follows
@@ -116,23 +111,6 @@ def bench(args) -> int:
     for name, scenario, t in timed:
         measured = {"preset": name, **t}
         if not args.no_mujoco:
-            # open loop: MuJoCo gets our run's thrust, roll torque and joint torques per step, over
-            # the first second (an open-loop replay drifts off and diverges later; the cost per
-            # step does not depend on the horizon)
-            controls = base_and_joint_forces(scenario, t["data"])[:MUJOCO_STEPS]
-            cs = t["compiled"]
-            start = np.concatenate([cs.qb0, cs.qm0])
-            mj = {
-                i: rollout_seconds(scenario.model, start, controls, scenario.dt, i, repeat=args.repeat)
-                / len(controls)
-                * 1e6
-                for i in ("Euler", "RK4")
-            }
-            measured.update(
-                mj_euler=mj["Euler"],
-                mj_rk4=mj["RK4"],
-                euler_ratio=mj["Euler"] / t["us_per_step"],
-                rk4_ratio=mj["RK4"] / t["us_per_step"],
-            )
+            measured.update(mujoco_us_per_step(scenario, t, repeat=args.repeat))
         print(row(measured, columns), flush=True)
     return 0

@@ -91,8 +91,11 @@ class Data(NamedTuple):
 
 
 @no_wrapper
-def make_data(nb, n, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law_i, law_f, qb0, qm0):
-    """A new :class:`Data` for a run from the start ``(qb0, qm0)``: state at rest, buffers zeroed."""
+def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law_i, law_f, qb0, qm0):
+    """A new :class:`Data` for a run of the compiled model ``cm`` from the start ``(qb0, qm0)``:
+    state at rest, buffers zeroed. Its arguments after ``cm`` are those of the kernel's run."""
+    nb = cm.parent.shape[0]
+    n = cm.n_joints
     nt = law_i.shape[0]
     m = 2
     for t in range(nt):

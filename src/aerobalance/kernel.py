@@ -38,13 +38,13 @@ __all__ = [
 
 
 @jitted
-def run_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, out, plugins):
+def run_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, qb0, qm0, out, plugins):
     """Simulate ``ipar[I_NSTEPS]`` steps from the balanced start; log one row per step in ``out``.
 
     ``plugins`` is the table of plug-in law hooks (:func:`aerobalance.balancing.hooks.plugin_tables`).
     Returns (rows logged, cause code, detail (joint index or −1), last condition number).
     """
-    d = make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law_i, law_f, qb0, qm0)
+    d = make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, law_i, law_f, qb0, qm0)
     logged, cause, detail = steps(cm, d, out, plugins)
     return logged, cause, detail, d.s[S.cond]
 
@@ -83,11 +83,11 @@ def steps(cm, d, out, plugins):
 
 @jitted
 def rows_at_start_k(
-    cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, qb0, qm0, plugins, t, r0
+    cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, qb0, qm0, plugins, t, r0
 ):
     """The stack (A, b) after law t alone wrote its rows from row r0 at step 0, every other entry
     NaN: what a law's ``rows`` hook writes, for the conformance suite and plug-in authors."""
-    d = make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law_i, law_f, qb0, qm0)
+    d = make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, law_i, law_f, qb0, qm0)
     _first_rows(cm, d, plugins[0], t, r0)
     return d.A.copy(), d.b.copy()
 

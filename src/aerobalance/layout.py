@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from collections import namedtuple
 
-# fixed columns of the log (one row per step); then q, qd, qdd, tau (n each). Without inverse
-# dynamics (ipar[I_DYNAMICS] = 0) the reaction columns and tau are NaN.
-COLUMNS = (
+# fixed columns of the log (one row per step); then the effects' columns; then q, qd, qdd, tau
+# (n each). Without inverse dynamics (ipar[I_DYNAMICS] = 0) the reaction columns and tau are NaN.
+STUDY_COLUMNS = (
     "t",
     "x",
     "y",
@@ -41,6 +41,11 @@ COLUMNS = (
     "K_arm",
     "ee_error",
 )
+# the log columns of each optional physical effect (docs/extending.md, "Adding an effect"): the
+# kernel always writes them; a result shows an effect's columns only when the scenario turns the
+# effect on (Scenario.effects), so with every effect off a run's columns are the study's.
+EFFECT_COLUMNS: dict[str, tuple[str, ...]] = {}
+COLUMNS = STUDY_COLUMNS + tuple(c for cols in EFFECT_COLUMNS.values() for c in cols)
 NCOL = len(COLUMNS)
 DYNAMICS_COLUMNS = ("reaction_force_x", "reaction_force_y", "reaction_moment", "net_moment")
 # the log's column index by name, for the compiled stages: ``COL.roll`` is the roll column
@@ -162,6 +167,13 @@ SCALARS = (
 )  # m, |EE − desired| at k
 S = namedtuple("Scalars", SCALARS)(*range(len(SCALARS)))
 N_SCALARS = len(SCALARS)
+
+# the per-step input series ``Data.series[k, ·]`` (float64[steps + 1, N_SERIES]), precomputed in
+# Python from the scenario (seeded noise, a wind field): the loop only reads row k. By name:
+# ``SER.wind_x`` once an effect adds it. Every column is zero when its effect is off.
+SERIES: tuple[str, ...] = ()
+SER = namedtuple("Series", SERIES)(*range(len(SERIES)))
+N_SERIES = len(SERIES)
 
 # a law's row in the law tables: law_i[t] = (code, rows, its int parameters…), law_f[t] = its floats
 LAW_CODE, LAW_ROWS = 0, 1

@@ -67,7 +67,7 @@ class Result:
         run skipped inverse dynamics, so its reaction and torque metrics are None."""
         from .kernel import column_stats_k
 
-        index = log_index(scenario.model)
+        index = log_index(scenario.model, scenario.effects)
         cols = {k: data[:, i] for k, i in index.items()}
         names = scenario.model.joint_names
         detail = names[detail_index] if 0 <= detail_index < len(names) else ""
@@ -193,9 +193,10 @@ class Result:
         return plotting.figure_set(self, out_dir)
 
 
-def log_index(model: Model) -> dict[str, int]:
-    """Result column name → column of the kernel log, in the order the columns are presented."""
-    from .kernel import COLUMNS, NCOL
+def log_index(model: Model, effects: tuple[str, ...] = ()) -> dict[str, int]:
+    """Result column name → column of the kernel log, in the order the columns are presented;
+    an effect's columns (:data:`aerobalance.layout.EFFECT_COLUMNS`) only for ``effects`` on."""
+    from .layout import COLUMNS, EFFECT_COLUMNS, NCOL, STUDY_COLUMNS
 
     n = model.n_joints
     raw = {name: i for i, name in enumerate(COLUMNS)}
@@ -205,7 +206,8 @@ def log_index(model: Model) -> dict[str, int]:
     index.update({k: raw[k] for k in ("ee_x", "ee_y", "ee_x_des", "ee_y_des", "U1", "U2", "vx", "vy", "omega")})
     for block, fmt in ((2, "{}_acc"), (3, "tau_{}")):
         index.update({fmt.format(j): NCOL + block * n + i for i, j in enumerate(model.joint_names)})
-    index.update({k: raw[k] for k in COLUMNS[13:]})
+    index.update({k: raw[k] for k in STUDY_COLUMNS[13:]})
+    index.update({k: raw[k] for effect in effects for k in EFFECT_COLUMNS[effect]})
     return index
 
 

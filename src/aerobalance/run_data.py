@@ -31,6 +31,7 @@ class Data(NamedTuple):
     vlim: np.ndarray  # float64[n], joint speed limits
     traj_pos: np.ndarray  # float64[steps + 1, 2], desired EE position
     traj_vel: np.ndarray  # float64[steps + 1, 2], desired EE velocity
+    series: np.ndarray  # float64[steps + 1, N_SERIES], the effects' per-step inputs (layout.SERIES)
     law_i: np.ndarray  # int64[nt, LAW_INT_SLOTS]: code, rows, the law's ints
     law_f: np.ndarray  # float64[nt, LAW_FLOAT_SLOTS]: the law's floats
     # state
@@ -91,7 +92,7 @@ class Data(NamedTuple):
 
 
 @no_wrapper
-def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law_i, law_f, qb0, qm0):
+def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, law_i, law_f, qb0, qm0):
     """A new :class:`Data` for a run of the compiled model ``cm`` from the start ``(qb0, qm0)``:
     state at rest, buffers zeroed. Its arguments after ``cm`` are those of the kernel's run."""
     nb = cm.parent.shape[0]
@@ -118,6 +119,7 @@ def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, law
         vlim,
         traj_pos,
         traj_vel,
+        series,
         law_i,
         law_f,
         qb0.copy(),

@@ -180,6 +180,12 @@ class Scenario:
         schema.check_relations(self)
 
     @property
+    def effects(self) -> tuple[str, ...]:
+        """The optional physical effects this scenario turns on (keys of
+        :data:`aerobalance.layout.EFFECT_COLUMNS`); none in the study's scenarios."""
+        return ()
+
+    @property
     def run_duration(self) -> float:
         return float(self.duration if self.duration is not None else self.trajectory.duration)
 

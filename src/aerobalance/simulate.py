@@ -50,6 +50,7 @@ class CompiledScenario:
     vlim: np.ndarray
     traj_pos: np.ndarray
     traj_vel: np.ndarray
+    series: np.ndarray
     qb0: np.ndarray
     qm0: np.ndarray
     plugins: tuple
@@ -69,6 +70,7 @@ class CompiledScenario:
             self.vlim,
             self.traj_pos,
             self.traj_vel,
+            self.series,
             self.qb0,
             self.qm0,
         )
@@ -237,10 +239,17 @@ def compile_scenario(
         vlim,
         ee0 + offset,
         vel,
+        effect_series(scenario, n_steps),
         q0[:3].copy(),
         q0[3:].copy(),
         plugin_tables(plugins(), MAX_PLUGINS),
     )
+
+
+def effect_series(scenario: Scenario, n_steps: int) -> np.ndarray:
+    """The per-step input series of the scenario's effects (:data:`aerobalance.layout.SERIES`),
+    float64[steps + 1, N_SERIES]: zero where an effect is off."""
+    return np.zeros((n_steps + 1, L.N_SERIES))
 
 
 def log_shape(cs: CompiledScenario) -> tuple[int, int]:

@@ -34,6 +34,7 @@ _NDIM = {
             "sets",
             "traj_pos",
             "traj_vel",
+            "series",
             "law_i",
             "law_f",
             "law_state",

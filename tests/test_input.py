@@ -282,6 +282,52 @@ def test_a_failure_inside_the_staged_folder_leaves_the_earlier_run(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["o"]
 
 
+# every command that writes a folder stages it: (arguments before --out, the marker of a complete output)
+STUDY_COMMANDS = {
+    "compare": (["compare", "initial-2r", "sliding-battery", "--duration", "0.05", "--no-plots"], "compare.md"),
+    "rs-study": (["rs-study", "--duration", "0.05", "--no-plots"], "rs_study.md"),
+    "workspace": (
+        ["workspace", "initial-2r", "--directions", "2", "--max-time", "0.05", "--speed", "slow"],
+        "workspace.md",
+    ),
+    "pick": (["pick", "initial-2r", "--no-run-figures"], "pick.md"),
+}
+
+
+@pytest.mark.parametrize("command", STUDY_COMMANDS)
+def test_a_study_command_writes_its_folder_whole_or_not_at_all(command, tmp_path, monkeypatch, capsys):
+    argv, marker = STUDY_COMMANDS[command]
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep me")
+    code, err = _run([*argv, "--out", str(out)], capsys)
+    assert code == 2 and "--force" in err and marker in err and (out / "notes.txt").exists()
+    assert cli.main([*argv, "--out", str(out), "--force"]) in (0, 1)  # 1: a run ended early
+    assert (out / marker).is_file() and not (out / "notes.txt").exists()
+    (out / "stale.png").write_text("a figure of an earlier output")
+
+    def killed(*args, **kwargs):
+        raise RuntimeError("killed midway")
+
+    with monkeypatch.context() as m:  # the tables are written last: a failure there is a failure midway
+        m.setattr("aerobalance.tables.markdown", killed)
+        assert cli.main([*argv, "--out", str(out)]) == 1
+    assert (out / "stale.png").exists() and (out / marker).is_file()  # the earlier output, untouched
+    assert [p.name for p in tmp_path.iterdir()] == ["o"]  # no partial folder left
+    assert cli.main([*argv, "--out", str(out)]) in (0, 1)
+    assert not (out / "stale.png").exists()  # replaced as a whole
+
+
+def test_reproduce_stages_its_report(tmp_path, monkeypatch, capsys):
+    def half_a_report(out_dir, **kwargs):
+        (out_dir / "index.html").write_text("<p>half")
+        raise RuntimeError("killed midway")
+
+    monkeypatch.setattr("aerobalance.report.reproduce", half_a_report)
+    assert cli.main(["reproduce", "--out", str(tmp_path / "o"), "--no-progress"]) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_sigkill_leaves_no_file_that_looks_complete(tmp_path):
     """Kill a run while it writes: --out holds nothing or the whole run, never a part of it."""
     out = tmp_path / "o"

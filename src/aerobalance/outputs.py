@@ -3,7 +3,8 @@
 * :func:`staged_folder`: a run writes into a hidden temporary folder beside ``--out`` and renames
   it into place once every file is written, so a run killed midway leaves nothing at ``--out``
   that looks complete (only a ``.<name>.partial-<pid>`` folder, removed by the next run there).
-  An ``--out`` holding an earlier run (a ``summary.json``) is replaced as a whole, no stale file
+  An ``--out`` holding an earlier output of the same command (its marker file: a run's
+  ``summary.json``, ``pick.md`` for ``aerobalance pick``, …) is replaced as a whole, no stale file
   kept; any other non-empty folder is refused unless ``force``.
 * :func:`default_folder`: ``out/<name>`` for a scenario or sweep name, kept under ``out/``.
 * :func:`strict_json`: JSON without ``NaN``/``Infinity`` tokens (null instead, listed by path).
@@ -48,10 +49,6 @@ def check_folder_target(out: Path, flag: str = "--out") -> None:
             raise field_error(flag, what, str(out))
 
 
-def _is_earlier_run(out: Path) -> bool:
-    return (out / RUN_MARKER).is_file()
-
-
 def _alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -71,12 +68,14 @@ def _remove_abandoned(out: Path) -> None:
 
 
 @contextmanager
-def staged_folder(out, force: bool = False):
+def staged_folder(out, force: bool = False, marker: str = RUN_MARKER):
     """Yield a temporary folder beside ``out``; on success rename it to ``out`` (replacing an earlier
-    run as a whole), on any error delete it and leave ``out`` as it was.
+    output as a whole), on any error delete it and leave ``out`` as it was.
 
-    Raises a one-line error before anything runs when ``out`` is a file, lies under a file, or is
-    a non-empty folder that does not hold an earlier run (unless ``force``).
+    ``marker`` is the file that every complete output of the command holds (a run's
+    ``summary.json``; ``pick.md``, ``compare.md``, … for the study commands): a folder holding it
+    is an earlier output and is replaced. Raises a one-line error before anything runs when ``out``
+    is a file, lies under a file, or is a non-empty folder without the marker (unless ``force``).
     """
     out = Path(out)
     check_folder_target(out)
@@ -86,9 +85,11 @@ def staged_folder(out, force: bool = False):
             "a folder that holds neither the working directory nor the home folder (it is replaced as a whole)",
             str(out),
         )
-    if out.is_dir() and any(out.iterdir()) and not (force or _is_earlier_run(out)):
+    if out.is_dir() and any(out.iterdir()) and not (force or (out / marker).is_file()):
         raise field_error(
-            "--out", "an empty folder or an earlier run's (or give --force to replace it)", f"{out} holds other files"
+            "--out",
+            f"an empty folder or an earlier output (one with {marker}), or give --force to replace it",
+            f"{out} holds other files",
         )
     tmp = out.parent / f".{out.name}.partial-{os.getpid()}"
     try:

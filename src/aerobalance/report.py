@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import html
 import json
-import shutil
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -466,8 +465,6 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     from tqdm import tqdm
 
     out = Path(out_dir)
-    if (out / "runs").exists():
-        shutil.rmtree(out / "runs")
     out.mkdir(parents=True, exist_ok=True)
     periods = (10.0,) if quick else PERIODS
     directions = 12 if quick else 60
@@ -522,5 +519,6 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     render_html(title, sections, out / "index.html")
     render_markdown(title, sections, out / "summary.md")
     info = {"claims": counts, "wall_time_s": time.perf_counter() - t0, "quick": quick}
+    # written last: the command's marker of a complete report (aerobalance.outputs.staged_folder)
     (out / "reproduce.json").write_text(json.dumps(info, indent=2) + "\n")
     return info

@@ -61,6 +61,6 @@ def add_force(p) -> None:
     p.add_argument(
         "--force",
         action="store_true",
-        help="replace a non-empty --out that does not hold an earlier run (an earlier run's "
-        "folder is always replaced as a whole)",
+        help="replace a non-empty --out that does not hold an earlier output of this command (an "
+        "earlier output is always replaced as a whole; a run that fails or is interrupted leaves --out as it was)",
     )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import scenario_arg, seconds
+from . import add_force, scenario_arg, seconds
 
 
 def add(sub):
@@ -14,27 +14,30 @@ def add(sub):
     p.add_argument("--baseline", default="initial-2r", help="preset or .toml the ratios refer to (default initial-2r)")
     p.add_argument("--out", default="out/compare", help="folder for compare.csv, compare.md, roll_overlay.png")
     p.add_argument("--no-plots", action="store_true", help="skip roll_overlay.png")
+    add_force(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from ..compare import COLUMNS, compare
+    from ..outputs import staged_folder
     from ..tables import markdown, write_table
 
     # resolve every argument first: a typo fails in one line before any run
     baseline = scenario_arg(args.baseline, args.duration)
     scenarios = [scenario_arg(v, args.duration) for v in args.scenarios]
-    rows, results = compare(scenarios, baseline)
     out = Path(args.out)
-    preamble = (
-        f"Baseline {baseline.name}, {baseline.run_duration:g} s; ratios are baseline/preset "
-        "(> 1: the preset does better by that factor).\n\n"
-    )
-    write_table(rows, out, "compare", COLUMNS, preamble=preamble)
-    if not args.no_plots:
-        from ..plotting.compare import roll_overlay
+    with staged_folder(out, force=args.force, marker="compare.md") as partial:
+        rows, results = compare(scenarios, baseline)
+        preamble = (
+            f"Baseline {baseline.name}, {baseline.run_duration:g} s; ratios are baseline/preset "
+            "(> 1: the preset does better by that factor).\n\n"
+        )
+        if not args.no_plots:
+            from ..plotting.compare import roll_overlay
 
-        roll_overlay(results, out / "roll_overlay.png")
+            roll_overlay(results, partial / "roll_overlay.png")
+        write_table(rows, partial, "compare", COLUMNS, preamble=preamble)
     print(markdown(rows, COLUMNS), end="")
     print(f"wrote {out}/")
     return 0 if all(r.termination == "completed" for r in results) else 1

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from . import number, scenario_arg, seconds
+from . import add_force, number, scenario_arg, seconds
 
 STUDY_PAIR = ("arm-on-slider", "dynamic-sliding-battery")
 SPEEDS = {"slow": ("slow",), "fast": ("fast",), "both": ("slow", "fast")}
@@ -36,11 +36,13 @@ def add(sub):
         help="warm the compiled code first, so the printed scan time is the warm wall time",
     )
     p.add_argument("--out", default="out/workspace", help="output folder (default out/workspace)")
+    add_force(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from ..model.core import field_error
+    from ..outputs import staged_folder
     from ..plotting.workspace import workspace_figure
     from ..tables import write_csv
     from ..workspace import EE_ERROR, MAX_TIME, scan, workspace_stops
@@ -55,26 +57,26 @@ def run(args) -> int:
     if args.timing:
         for sc in scenarios:
             scan(sc, directions=2, max_time=0.01, parallel=not args.serial, progress=False)
-    t0 = time.perf_counter()
-    scans = [
-        scan(
-            sc,
-            directions=args.directions,
-            speed=speed,
-            max_time=max_time,
-            stops=workspace_stops(sc, ee_error=ee_error),
-            parallel=not args.serial,
-        )
-        for sc in scenarios
-        for speed in SPEEDS[args.speed]
-    ]
-    elapsed = time.perf_counter() - t0
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    rows = [row for s in scans for row in s.rows()]
-    write_csv(rows, out / "workspace.csv")
-    (out / "workspace.md").write_text(areas_markdown(scans))
-    workspace_figure(scans, out / "workspace.png")
+    with staged_folder(out, force=args.force, marker="workspace.md") as partial:
+        t0 = time.perf_counter()
+        scans = [
+            scan(
+                sc,
+                directions=args.directions,
+                speed=speed,
+                max_time=max_time,
+                stops=workspace_stops(sc, ee_error=ee_error),
+                parallel=not args.serial,
+            )
+            for sc in scenarios
+            for speed in SPEEDS[args.speed]
+        ]
+        elapsed = time.perf_counter() - t0
+        rows = [row for s in scans for row in s.rows()]
+        write_csv(rows, partial / "workspace.csv")
+        workspace_figure(scans, partial / "workspace.png")
+        (partial / "workspace.md").write_text(areas_markdown(scans))
     for s in scans:
         print(
             f"{s.scenario:26s} {s.speed:5s} area {s.area:.4f} m²  "

@@ -72,6 +72,8 @@ nav:
       - Payload picking: payload.md
       - Validation in MuJoCo: validation.md
       - Design sweeps: sweeps.md
+  - Beyond the study:
+      - Actuator sizing: sizing.md
   - Extending: extending.md
   - Scenario files: scenario.md
   - Reliability: reliability.md

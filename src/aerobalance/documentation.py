@@ -361,6 +361,46 @@ def dt_study_table(runs: StudyRuns) -> str:
     return "\n".join(_raw_markdown(Table(header, rows)))
 
 
+def sizing_table(runs: StudyRuns) -> str:
+    """`aerobalance size`'s worst case over both figure-eights and the picking path, per joint of
+    every chapter 2–4 configuration."""
+    from .presets import preset_names
+    from .sizing import size, worst_case
+
+    rows = [
+        [
+            f"`{r['configuration']}`",
+            r["joint"],
+            f"{r['stroke']:.3g}" + (" m" if r["kind"] == "linear" else " rad"),
+            f"{r['peak_effort']:.3g}" + (" N" if r["kind"] == "linear" else " N·m"),
+            r["peak_task"],
+            f"{r['rms_effort']:.3g}",
+            f"{r['peak_speed']:.3g}",
+            f"{r['peak_power']:.3g}",
+            f"{r['energy']:.3g}",
+            "—" if r["position_margin"] is None else f"{r['position_margin']:.3g}",
+            "—" if r["speed_margin"] is None else f"{r['speed_margin']:.3g}",
+            "" if r["completed"] else "no",
+        ]
+        for r in worst_case(size([n for n in preset_names() if not n.startswith("pick/")], "both"))
+    ]
+    header = [
+        "configuration",
+        "joint",
+        "stroke",
+        "peak force/torque",
+        "peak in",
+        "RMS",
+        "peak speed (m/s, rad/s)",
+        "peak power (W)",
+        "energy (J)",
+        "position margin",
+        "speed margin",
+        "completed",
+    ]
+    return "\n".join(_raw_markdown(Table(header, rows)))
+
+
 def speed_block() -> str:
     """Our µs per simulated step for every preset (19 s figure-eight, best of 5) and, in the same
     run, MuJoCo's for the same model and forces as a ratio, with the machine and date."""
@@ -425,6 +465,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "r7-counterweight-height": counterweight_height_table,
     "r12-battery-height": battery_height_table,
     "validation-dt-study": dt_study_table,
+    "sizing-table": sizing_table,
 }
 
 

@@ -108,6 +108,11 @@ class BalancingLaw:
     def cancelled_static_moment(self, model: Model, q: np.ndarray, sets: SetTable) -> float:  # contract 7
         return 0.0
 
+    def speed_limits(self) -> dict[str, float]:
+        """Speed limits (rad/s or m/s) the law's own hardware puts on its joints, beside the model's
+        joint limits: a reaction wheel's motor speed. Reported, not enforced."""
+        return {}
+
     @classmethod
     def example(cls) -> Scenario | None:
         """A scenario that uses the law, for the conformance suite; None: the first preset that

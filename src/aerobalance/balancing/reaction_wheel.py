@@ -65,5 +65,8 @@ class ReactionWheel(BalancingLaw):
     def start_residuals(self, model, q, sets):
         return [q[3 + model.joint_index(self.joint)]]
 
+    def speed_limits(self):
+        return {self.joint: self.speed_limit}
+
     def cancelled_static_moment(self, model, q, sets):
         return gravity_moment(model, q, sets.names("torque"))

@@ -74,6 +74,7 @@ nav:
       - Design sweeps: sweeps.md
   - Beyond the study:
       - Actuator sizing: sizing.md
+      - Design optimisation: optimize.md
   - Extending: extending.md
   - Scenario files: scenario.md
   - Reliability: reliability.md

@@ -401,6 +401,45 @@ def sizing_table(runs: StudyRuns) -> str:
     return "\n".join(_raw_markdown(Table(header, rows)))
 
 
+OPTIMIZE_EXAMPLES = ("sliding_battery", "reaction_wheel")  # examples/optimize/<name>.toml
+
+
+def optimize_examples_table(runs: StudyRuns) -> str:
+    """Each example optimisation of ``examples/optimize/`` (run in process, into a temporary
+    folder): the base scenario's and the chosen design's variables and objectives."""
+    import tempfile
+
+    from .optimize import load_spec, optimize, trial_rows
+    from .plotting.optimize import design_figure
+
+    root = Path(runs.extra.get("root", "."))
+    lines = []
+    for name in OPTIMIZE_EXAMPLES:
+        spec = load_spec(root / "examples" / "optimize" / f"{name}.toml")
+        with tempfile.TemporaryDirectory() as tmp:
+            outcome = optimize(spec, tmp, workers=1, progress=False)
+        design_figure(outcome, root / "docs" / "figures" / f"optimize_{name}.png")
+        rows = [r for r in trial_rows(outcome) if r["trial"] == "base" or r["chosen"]]
+        keys = list(dict.fromkeys([v.path for v in spec.variables] + [o.metric for o in spec.objectives]))
+        keys += [c.metric for c in spec.constraints if c.metric not in keys]
+        header = ["design", *(f"`{k}`" for k in keys), "feasible"]
+        body = [
+            ["the study's defaults" if r["trial"] == "base" else f"chosen (trial {r['trial']})"]
+            + [f"{r[k]:.4g}" for k in keys]
+            + ["yes" if r["feasible"] else "no"]
+            for r in rows
+        ]
+        lines += [
+            f"**`examples/optimize/{name}.toml`** ({len(outcome.trials)} trials, {spec.sampler}; "
+            f"{len(outcome.pareto)} on the Pareto front):",
+            "",
+            *_raw_markdown(Table(header, body)),
+            f"![{spec.name}](figures/optimize_{name}.png)",
+            "",
+        ]
+    return "\n".join(lines)
+
+
 def speed_block() -> str:
     """Our µs per simulated step for every preset (19 s figure-eight, best of 5) and, in the same
     run, MuJoCo's for the same model and forces as a ratio, with the machine and date."""
@@ -466,6 +505,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "r12-battery-height": battery_height_table,
     "validation-dt-study": dt_study_table,
     "sizing-table": sizing_table,
+    "optimize-examples": optimize_examples_table,
 }
 
 
@@ -498,6 +538,7 @@ def generate(root, runs: StudyRuns | None = None, figures: bool = False, speed: 
     """
     root = Path(root)
     runs = (runs or StudyRuns()).run_studies()
+    runs.extra["root"] = root  # the blocks that run the repository's examples read them from here
     out = {path: fill(path.read_text(), runs, str(path.relative_to(root)), speed) for path in pages(root)}
     out.update(configuration_pages(root / "docs", runs=runs, figures=figures, write=False))
     return out

@@ -20,6 +20,7 @@ markdown_extensions:
   - toc:
       permalink: true
   - admonition
+  - attr_list
   - pymdownx.superfences
   - pymdownx.arithmatex:
       generic: true
@@ -75,6 +76,7 @@ nav:
   - Beyond the study:
       - Actuator sizing: sizing.md
       - Design optimisation: optimize.md
+      - Robustness: robustness.md
   - Extending: extending.md
   - Scenario files: scenario.md
   - Reliability: reliability.md

@@ -2,8 +2,8 @@
 
 Each command runs in a fresh interpreter (a module imported by an earlier test would hide a
 regression), then lists which of the heavy optional modules ended up in ``sys.modules``.
-``list`` and ``--help`` need no simulation at all; ``run --no-plots`` needs the compiled loop and
-nothing of plotting, validation, Parquet or Ray.
+``list`` and ``--help`` need no simulation at all (not even numba); ``run --no-plots`` needs the
+compiled loop and nothing of plotting, validation, Parquet or Ray.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import sys
 
 import pytest
 
-HEAVY = ("scipy.optimize", "matplotlib", "mujoco", "pinocchio", "pyarrow", "ray", "tqdm")
+HEAVY = ("numba", "scipy.optimize", "matplotlib", "mujoco", "pinocchio", "pyarrow", "ray", "tqdm", "optuna")
 
 PROBE = """
 import json, sys
@@ -52,7 +52,7 @@ def _run_no_plots(tmp_path) -> list[str]:
 
 
 def test_run_without_plots_imports_nothing_it_does_not_use(tmp_path):
-    assert [m for m in _run_no_plots(tmp_path) if m != "scipy.optimize"] == []
+    assert [m for m in _run_no_plots(tmp_path) if m not in ("numba", "scipy.optimize")] == []
 
 
 @pytest.mark.xfail(

@@ -21,12 +21,14 @@ import dataclasses
 import tomllib
 from functools import cache
 from importlib.resources import files
+from typing import TYPE_CHECKING
 
 from ..model.core import field_error
 from ..model.io import dataclass_from_dict
 from ..model.presets import merged, model_table
-from ..scenario import BodySets, Scenario, scenario_from_dict
-from ..trajectories import FigureEight
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
 FOLDER = files(__package__)
 PRESET_KEYS = {"section", "description", "extends", "model"}
@@ -87,6 +89,10 @@ def preset(name: str, duration: float = 19.0, **changes) -> Scenario:
         "model": model_table(model) if isinstance(model, str) else model,
         **table,
     }
+    # here, not at the top: listing the presets (`aerobalance list`) needs no compiled code
+    from ..scenario import BodySets, Scenario, scenario_from_dict
+    from ..trajectories import FigureEight
+
     resolved = scenario_from_dict(d)
     fields = {f.name: getattr(resolved, f.name) for f in dataclasses.fields(Scenario)}
     # the sets as written, not as resolved against this model: a changed model resolves its own

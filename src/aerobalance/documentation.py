@@ -361,6 +361,26 @@ def dt_study_table(runs: StudyRuns) -> str:
     return "\n".join(_raw_markdown(Table(header, rows)))
 
 
+BATTERY_MASSES = (1.0, 2.0, 3.0, 4.0)  # kg: a few of examples/sweeps/battery_mass.toml's 1–4 kg
+
+
+def battery_mass_table(runs: StudyRuns) -> str:
+    """The sliding battery's max |roll| and slider travel at a few battery masses, both periods."""
+    from .presets import preset
+
+    rows = []
+    for mass in BATTERY_MASSES:
+        cells = [f"{mass:g}"]
+        for period in PERIODS:
+            base = preset("sliding-battery", duration=period)
+            s = _summary(base.replace(model=base.model.with_body("battery", mass=mass)))
+            lo, hi = s["joint_range"]["qc"]
+            cells += [roll_text(s["max_abs_roll_deg"]), f"{1e3 * (hi - lo):.3g}"]
+        rows.append(cells)
+    header = ["battery (kg)"] + [f"{h} {p:g} s" for p in PERIODS for h in ("max \\|roll\\| (°)", "slider travel (mm)")]
+    return "\n".join(_raw_markdown(Table(header, rows)))
+
+
 def sizing_table(runs: StudyRuns) -> str:
     """`aerobalance size`'s worst case over both figure-eights and the picking path, per joint of
     every chapter 2–4 configuration."""
@@ -505,6 +525,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "r12-battery-height": battery_height_table,
     "validation-dt-study": dt_study_table,
     "sizing-table": sizing_table,
+    "battery-mass-table": battery_mass_table,
     "optimize-examples": optimize_examples_table,
 }
 

@@ -174,6 +174,71 @@ def workspace_table(runs: StudyRuns) -> str:
     )
 
 
+def workspace_findings(runs: StudyRuns) -> str:
+    """The figures behind docs/workspace.md's discussion of R14 and R15, from the study pair's
+    scans (``runs.extra["workspace"]``) and three variants of them: a condition limit of 1e4,
+    no joint position limits, and the straight-up direction."""
+    import dataclasses
+
+    from .presets import preset
+    from .workspace import scan, workspace_stops
+
+    pair = runs.extra["workspace"]
+    names = list(dict.fromkeys(name for name, _ in pair))
+
+    def variant(name, speed, **changes):
+        sc = preset(name)
+        return scan(sc, speed=speed, stops=dataclasses.replace(workspace_stops(sc), **changes), progress=False)
+
+    def asymmetry(s) -> float:
+        d = {round(x.direction_deg): math.dist((x.x, x.y), s.start) for x in s.lines}
+        return sum(abs(d[t] - d[(180 - t) % 360]) for t in d) / len(d) / (sum(d.values()) / len(d))
+
+    strict = {speed: variant("arm-on-slider", speed, condition_limit=1e4) for speed in ("slow", "fast")}
+    free = {(n, speed): variant(n, speed, joint_limits=False) for n in names for speed in ("slow", "fast")}
+    lines = []
+    singular = {sp: [x for x in s.lines if x.cause == "singular"] for sp, s in strict.items()}
+    spans = [x.direction_deg for xs in singular.values() for x in xs]
+    span = [(d + 180) % 360 - 180 for d in spans]
+    lines.append(
+        "- condition limit 1e4, `arm-on-slider`: "
+        + ", ".join(f"{len(singular[sp])} {sp} lines end `singular` (area {strict[sp].area:.4f} m²)" for sp in strict)
+        + (f", in the directions {min(span):.0f}° to {max(span):.0f}°" if span else "")
+    )
+    lines.append(
+        "- the UAV's largest |Δx| at a stop: "
+        + ", ".join(
+            f"`{n}` {1e3 * max(abs(x.uav_x) for sp in ('slow', 'fast') for x in pair[(n, sp)].lines):.2g} mm"
+            for n in names
+        )
+    )
+    lines.append(
+        "- asymmetry (mean |d(θ) − d(180° − θ)| over the mean stop distance d), slow / fast: "
+        + ", ".join(
+            f"`{n}` {100 * asymmetry(pair[(n, 'slow')]):.0f} / {100 * asymmetry(pair[(n, 'fast')]):.0f} %"
+            for n in names
+        )
+    )
+    up = {n: next(x for x in pair[(n, "slow")].lines if x.direction_deg == 90.0) for n in names}
+    lines.append(
+        "- straight up (90°, slow): "
+        + ", ".join(f"`{n}` to y = {x.y:+.2f} m ({x.cause} {x.joint})" for n, x in up.items())
+    )
+    lines.append(
+        "- without joint position limits, area slow / fast: "
+        + ", ".join(
+            f"`{n}` {free[(n, 'slow')].area:.3f} / {free[(n, 'fast')].area:.3f} m² "
+            f"({free[(n, 'slow')].area / pair[(n, 'slow')].area - 1:+.0%} slow)"
+            for n in names
+        )
+    )
+    lines.append(
+        "- fast against slow, area: "
+        + ", ".join(f"`{n}` {pair[(n, 'fast')].area / pair[(n, 'slow')].area - 1:+.0%}" for n in names)
+    )
+    return "\n".join(lines) + "\n"
+
+
 def rs_table(runs: StudyRuns) -> str:
     rows = [
         [
@@ -519,6 +584,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "pick-table": pick_table,
     "workspace-table": workspace_table,
     "rs-table": rs_table,
+    "workspace-findings": workspace_findings,
     "validation-table": validation_table,
     "r5-r6-pendulum-length": pendulum_length_table,
     "r7-counterweight-height": counterweight_height_table,

@@ -439,6 +439,29 @@ def test_inverse_dynamics(case):
 
 
 @pytest.mark.parametrize("case", CASES)
+def test_forward_dynamics(case):
+    """q̈ from generalized forces against Pinocchio's ABA and MuJoCo's mj_forward (ctrl on our
+    coordinates), and the identity ID(q, q̇, FD(q, q̇, Q)) = Q, also with an external point force."""
+    model, reg, pinm, pind, mjm, mjd, idx = engines(case)
+    rng = np.random.default_rng(200 + seed_of(case))
+    for q, qd, _ in states(model, seed_of(case)):
+        Q = rng.normal(size=q.size) * 5.0
+        qdd = dynamics.forward_dynamics(model, q, qd, Q)
+        args = [to_pin(pinm, x) for x in (q, qd, Q)]
+        assert_close(qdd, pin.aba(pinm.model, pind, *args)[pinm.idx], tol=1e-9, what="pin.aba")
+        assert_close(our_rnea(model, q, qd, qdd), Q, what="ID(FD(Q)) = Q")
+        mjd.ctrl[:] = Q
+        mj_set(mjm, mjd, idx, q, qd)
+        assert_close(dynamics.forward_dynamics(reg, q, qd, Q), mjd.qacc[idx], tol=1e-9, what="mj_forward qacc")
+        pt = model.points[rng.integers(len(model.points))]
+        r = kinematics.point_position(model, q, pt.body, pt.position)
+        force = [(pt.body, r, rng.normal(size=2) * 10.0)]
+        qdd = dynamics.forward_dynamics(model, q, qd, Q, forces=force)
+        assert_close(our_rnea(model, q, qd, qdd, forces=force), Q, what="ID(FD(Q, F), F) = Q")
+    mjd.ctrl[:] = 0.0
+
+
+@pytest.mark.parametrize("case", CASES)
 def test_gravity_terms(case):
     """At q̇ = q̈ = 0 RNEA is the gravity vector g(q) = g Σ m_i ∂c_iy/∂q."""
     model, _, pinm, pind, *_ = engines(case)

@@ -1,5 +1,5 @@
 """Planar recursive Newton–Euler inverse dynamics on the moving UAV (study §3.1, §3.3;
-docs/equations.md, "Inverse dynamics").
+docs/equations.md, "Inverse dynamics"), and the forward dynamics of the floating tree from it.
 
 Given the base motion (v_b, a_b), the joints (q, q̇, q̈) and external point forces, the
 forward pass gives every body's angular velocity and acceleration and its CoG acceleration;
@@ -103,6 +103,78 @@ def rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc):
 
 
 @no_alloc
+def generalized_forces_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc, out):
+    """The floating-base inverse dynamics Q = M(q) q̈ + h(q, q̇) − Jᵀ F_ext in our coordinates:
+    ``out[:3]`` the force (N) and the moment about the UAV CoG (N·m) the UAV needs, world axes;
+    ``out[3:]`` the joint forces and torques (:func:`rnea_k`)."""
+    rnea_k(cm, cs, p, c, vb, ab, qd, qdd, fext, fpt, tau, wrench, acc)
+    for i in range(3):
+        out[i] = wrench[0, i]
+    for j in range(tau.shape[0]):
+        out[3 + j] = tau[j]
+
+
+@no_alloc
+def forward_dynamics_k(cm, cs, p, c, vb, qd, Q, fext, fpt, fzero, zb, zq, eb, eq, tau, wrench, acc, bias, M, out):
+    """q̈ (3 + n, base first) of the floating tree at (q, q̇) under the generalized forces ``Q``
+    (as :func:`generalized_forces_k` returns them: the UAV's force and moment, the joint
+    torques) and the external point forces ``fext`` at ``fpt``.
+
+    M(q) column by column from the inverse dynamics at zero velocity and unit accelerations, less
+    its value at zero acceleration (the unit-vector method: Walker & Orin, *J. Dyn. Syst. Meas.
+    Control* 104, 1982, method 1); the bias h = ID(q, q̇, 0) with the external forces; then
+    M q̈ = Q − h by Cholesky (M is symmetric positive definite). Scratch: ``fzero`` (nb, 2) of
+    zeros, ``zb``, ``eb`` (3), ``zq``, ``eq`` (n), ``bias`` (3 + n); ``M`` ((3 + n)², written: its
+    Cholesky factor in the lower triangle). Returns False when M is not positive definite.
+    """
+    k = 3 + qd.shape[0]
+    zb[:] = 0.0
+    eb[:] = 0.0
+    zq[:] = 0.0
+    eq[:] = 0.0
+    generalized_forces_k(cm, cs, p, c, zb, eb, zq, eq, fzero, fpt, tau, wrench, acc, bias)  # gravity only
+    for j in range(k):
+        if j < 3:
+            eb[j] = 1.0
+        else:
+            eq[j - 3] = 1.0
+        generalized_forces_k(cm, cs, p, c, zb, eb, zq, eq, fzero, fpt, tau, wrench, acc, out)
+        for i in range(k):
+            M[i, j] = out[i] - bias[i]
+        if j < 3:
+            eb[j] = 0.0
+        else:
+            eq[j - 3] = 0.0
+    generalized_forces_k(cm, cs, p, c, vb, eb, qd, eq, fext, fpt, tau, wrench, acc, bias)  # h, applied forces in
+    for i in range(k):
+        out[i] = Q[i] - bias[i]
+    # Cholesky M = L Lᵀ in place (lower triangle), then L y = Q − h and Lᵀ q̈ = y
+    for j in range(k):
+        d = M[j, j]
+        for r in range(j):
+            d -= M[j, r] * M[j, r]
+        if not d > 0.0:
+            return False
+        M[j, j] = d**0.5
+        for i in range(j + 1, k):
+            s = M[i, j]
+            for r in range(j):
+                s -= M[i, r] * M[j, r]
+            M[i, j] = s / M[j, j]
+    for i in range(k):
+        s = out[i]
+        for r in range(i):
+            s -= M[i, r] * out[r]
+        out[i] = s / M[i, i]
+    for i in range(k - 1, -1, -1):
+        s = out[i]
+        for r in range(i + 1, k):
+            s -= M[r, i] * out[r]
+        out[i] = s / M[i, i]
+    return True
+
+
+@no_alloc
 def set_reaction_k(wrench, mask, out):
     """Force (x, y) and moment about r_B that the bodies in ``mask`` exert on their supports."""
     out[0] = out[1] = out[2] = 0.0
@@ -155,3 +227,44 @@ def inverse_dynamics(model: Model, q, qd, qdd, forces=None, bodies=None):
     set_reaction_k(wrench, mask, reaction)
     base = wrench[0, :3].copy()  # about r_B = p_0
     return {"tau": tau, "reaction": reaction, "base": base}
+
+
+def forward_dynamics(model: Model, q, qd, Q, forces=None) -> np.ndarray:
+    """q̈ (3 + n, base first) of the floating tree: the inverse of :func:`inverse_dynamics`.
+
+    Parameters
+    ----------
+    model : Model
+    q, qd : array (3 + n,)
+        Configuration and velocity, base first (m, rad; /s).
+    Q : array (3 + n,)
+        Generalized forces: the force on the UAV (N, world x and y) and its moment about the UAV
+        CoG (N·m), then each joint's force or torque (N or N·m).
+    forces : list of (body, world point (m), world force (N)), optional
+        External point forces, as for :func:`inverse_dynamics`.
+
+    Returns
+    -------
+    array (3 + n,): (ẍ, ÿ, φ̈, q̈_m), m/s² and rad/s².
+    """
+    cm = compiled(model)
+    vb, vm = _split(model, qd)
+    Q = np.ascontiguousarray(Q, dtype=float)
+    nb, n = model.n_bodies, model.n_joints
+    if Q.shape != (3 + n,):
+        raise ValueError(f"Q: must have length 3 + n_joints = {3 + n}, got shape {Q.shape}")
+    _, cs, p, c = _frames(model, q)
+    fext, fpt = np.zeros((nb, 2)), np.zeros((nb, 2))
+    for body, point, force in forces or ():
+        i = model.body_index(body)
+        fext[i] += force
+        fpt[i] = point
+    k = 3 + n
+    out, M = np.zeros(k), np.zeros((k, k))
+    scratch = (np.zeros((nb, 2)), np.zeros(3), np.zeros(n), np.zeros(3), np.zeros(n), np.zeros(n))
+    ok = forward_dynamics_k(
+        cm, cs, p, c, vb, vm, Q, fext, fpt, *scratch, np.zeros((nb, 6)), np.zeros((nb, 6)), np.zeros(k), M, out
+    )
+    if not ok:
+        raise ValueError(f"{model.name}: the mass matrix is not positive definite (a massless body at a chain's end?)")
+    return out

@@ -96,6 +96,56 @@ def time_sweep(spec, workers: int) -> dict:
         shutil.rmtree(out)
 
 
+def time_robustness(configs, winds, seeds: int, workers: int, executor: str = "local") -> dict:
+    """Wall seconds of a robustness study (:func:`aerobalance.robustness.run_study`, with model
+    uncertainty) in a fresh folder, and, in the same call, of one plain sweep of as many 19 s
+    ``sliding-battery`` runs (r_s swept, each solving its start), after both paths have compiled."""
+    import shutil
+    import tempfile
+    from pathlib import Path
+
+    from .robustness import Condition, run_study
+    from .sweep.spec import spec_from_dict
+
+    conditions = [Condition(w) for w in winds]
+    out = Path(tempfile.mkdtemp(prefix="aerobalance-robustness-bench-"))
+    try:
+        run_study(configs[:1], conditions[:1], 1, out / "warm", uncertainty=True, workers=1, progress=False)
+        wall = time.perf_counter()
+        groups = run_study(
+            configs,
+            conditions,
+            seeds,
+            out / "study",
+            uncertainty=True,
+            executor=executor,
+            workers=workers,
+            progress=False,
+        )
+        study = time.perf_counter() - wall
+    finally:
+        shutil.rmtree(out)
+    runs = sum(len(g.table["termination"]) for g in groups)
+    plain = spec_from_dict(
+        {
+            "name": "plain",
+            "base": "sliding-battery",
+            "duration": 19,
+            "parameters": [
+                {"path": "model.bodies.battery.joint.origin[1]", "range": {"start": -0.06, "stop": 0.06, "num": runs}}
+            ],
+        }
+    )
+    sweep = time_sweep(plain, workers)
+    return {
+        "runs": runs,
+        "wall_s": study,
+        "runs_per_s": runs / study,
+        "plain_wall_s": sweep["wall_s"],
+        "ratio": study / sweep["wall_s"],
+    }
+
+
 def sweep_stages(spec, n: int = 40) -> dict:
     """CPU milliseconds per run of each stage of a sweep run (:class:`aerobalance.sweep.RunPath`,
     the balanced start solved afresh), in this process over the first ``n`` runs, and the

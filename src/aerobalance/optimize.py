@@ -294,8 +294,8 @@ class Outcome:
 
 def _evaluate(spec: DesignSpec, batch: list[Trial], executor: str, workers: int, address: str | None) -> None:
     """Run one batch of designs on the sweep executors and score them."""
-    chunks = [[(t.number, f"trial-{t.number}", t.values)] for t in batch]
-    job = Job(spec.base_dict, spec.metrics)
+    chunks = [(0, [(t.number, f"trial-{t.number}", t.values)]) for t in batch]
+    job = Job.single(spec.base_dict, spec.metrics)
     by_number = {t.number: t for t in batch}
     executing = local(chunks, job, workers) if executor == "local" else ray_tasks(chunks, job, workers, address)
     with executing as stream:

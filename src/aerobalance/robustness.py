@@ -145,18 +145,21 @@ def run_study(
     workers: int | None = None,
     progress: bool = True,
 ) -> list[GroupRuns]:
-    """Every configuration × condition × seed (each group a resumable sweep under ``out_dir/runs``)."""
-    from .sweep import run_sweep
+    """Every configuration × condition × seed: each group a resumable sweep under ``out_dir/runs``,
+    all of them run in one pass of the executor."""
+    from .sweep.run import run_sweeps
 
-    groups = []
-    for config in configs:
-        for condition in conditions:
-            spec = group_spec(config, condition, seeds, uncertainty, duration)
-            outcome = run_sweep(
-                spec, Path(out_dir) / "runs" / spec.name, executor, workers, progress=progress, plots=False
-            )
-            groups.append(GroupRuns(config, condition.name, outcome.table))
-    return groups
+    keys = [(config, condition) for config in configs for condition in conditions]
+    specs = [group_spec(config, condition, seeds, uncertainty, duration) for config, condition in keys]
+    outcomes = run_sweeps(
+        [(spec, Path(out_dir) / "runs" / spec.name) for spec in specs],
+        executor,
+        workers,
+        progress=progress,
+        plots=False,
+        desc="robustness",
+    )
+    return [GroupRuns(config, condition.name, o.table) for (config, condition), o in zip(keys, outcomes)]
 
 
 def _percentile(values, q: float) -> float:

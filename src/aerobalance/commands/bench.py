@@ -34,6 +34,15 @@ def add(sub):
     )
     p.add_argument("--workers", type=int, help="sweep processes (default: all cores)")
     p.add_argument(
+        "--robustness",
+        metavar="SEEDS",
+        type=int,
+        help="instead: time the robustness study (every chapter 2–4 preset or the presets given, --wind "
+        "conditions, SEEDS seeds, model uncertainty) against a plain sweep of as many runs",
+    )
+    p.add_argument("--wind", default="still,light,moderate", help="with --robustness: the conditions")
+    p.add_argument("--executor", default="local", help="with --robustness: local or ray")
+    p.add_argument(
         "--process",
         action="store_true",
         help="instead: time commands as whole processes "
@@ -84,11 +93,32 @@ def bench_sweep(args) -> int:
     return 0
 
 
+def bench_robustness(args) -> int:
+    import platform
+
+    from ..bench import time_robustness
+    from ..presets import preset_names
+    from ..sweep import default_workers
+
+    configs = args.presets or [n for n in preset_names() if not n.startswith("pick/")]
+    winds = [w.strip() for w in args.wind.split(",") if w.strip()]
+    workers = args.workers or default_workers()
+    t = time_robustness(configs, winds, args.robustness, workers, args.executor)
+    print(
+        f"robustness: {len(configs)} configurations × {len(winds)} conditions, {t['runs']} runs on {workers} "
+        f"{args.executor} workers ({platform.machine()}): {t['wall_s']:.1f} s, {t['runs_per_s']:.0f} runs/s; "
+        f"a plain sweep of as many 19 s runs {t['plain_wall_s']:.1f} s: ratio {t['ratio']:.2f}"
+    )
+    return 0
+
+
 def bench(args) -> int:
     if args.repeat < 1:
         raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
     if args.process:
         return bench_process(args)
+    if args.robustness:
+        return bench_robustness(args)
     if args.sweep:
         return bench_sweep(args)
     import time

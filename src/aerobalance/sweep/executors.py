@@ -93,12 +93,12 @@ def ray_tasks(chunks, job, workers: int, address: str | None):
             ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
     try:
         task = ray.remote(num_cpus=1)(run_chunk)
-        base = ray.put(job.base_dict)
+        bases = [ray.put(b) for b in job.bases]  # each base once in Ray's object store
         in_flight = 2 * max(workers, int(ray.cluster_resources().get("CPU", workers)))
         yield _InFlight(
             chunks,
             in_flight,
-            lambda chunk: task.remote(base, chunk, job.metrics),
+            lambda chunk: task.remote(bases[chunk[0]], chunk[1], job.metrics[chunk[0]]),
             lambda pending: ray.wait(pending, num_returns=1),
             ray.get,
         )
@@ -109,14 +109,23 @@ def ray_tasks(chunks, job, workers: int, address: str | None):
 
 @dataclass(frozen=True)
 class Job:
-    base_dict: dict
-    metrics: tuple
+    """The runs of one or more sweeps: a chunk is (sweep index, [(index, run id, values), …]),
+    run on that sweep's base scenario for its metrics."""
+
+    bases: tuple[dict, ...]
+    metrics: tuple[tuple[str, ...], ...]
+
+    @classmethod
+    def single(cls, base_dict: dict, metrics) -> Job:
+        return cls((base_dict,), (tuple(metrics),))
 
     def args(self, chunk):
-        return (run_chunk, self.base_dict, chunk, self.metrics)
+        group, runs = chunk
+        return (run_chunk, self.bases[group], runs, self.metrics[group])
 
     def __call__(self, chunk):
-        return run_chunk(self.base_dict, chunk, self.metrics)
+        fn, *args = self.args(chunk)
+        return fn(*args)
 
 
 def default_workers() -> int:

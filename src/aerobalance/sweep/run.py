@@ -50,6 +50,22 @@ def run_sweep(
     chunk_size : int, optional
         Runs per batch call; default up to 16, smaller so that every worker gets chunks.
     """
+    return run_sweeps([(spec, out_dir)], executor, workers, address, chunk_size, progress, plots)[0]
+
+
+def run_sweeps(
+    sweeps: list[tuple[SweepSpec, object]],
+    executor: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    chunk_size: int | None = None,
+    progress: bool = True,
+    plots: bool = True,
+    desc: str | None = None,
+) -> list[SweepOutcome]:
+    """:func:`run_sweep` for several (spec, folder) pairs in one pass of one executor: their
+    chunks share the workers (one pool or one Ray session for all), each run is recorded in its
+    own sweep's folder, and each sweep's tables are rebuilt from its record."""
     from tqdm import tqdm
 
     if executor not in ("local", "ray"):
@@ -57,50 +73,68 @@ def run_sweep(
     workers = default_workers() if workers is None else workers
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise field_error("workers", ">= 1", workers)
-    out = Path(out_dir)
-    lock = FolderLock(out)  # one writer per record; a second sweep is told which process holds it
-    record = Record(out)
-    runs = spec.runs()
-    finished = record.finished(spec.metrics)
-    todo = [r for r in runs if r.run_id not in finished]
-    size = chunk_size or max(1, min(16, math.ceil(len(todo) / (4 * workers))))
-    chunks = [[(r.index, r.run_id, r.values) for r in todo[i : i + size]] for i in range(0, len(todo), size)]
-    job = Job(spec.base_dict, spec.metrics)
-    invocation = record.next_invocation()
-    record.append(
-        [
-            {
-                "event": "start",
-                "invocation": invocation,
-                "sweep": spec.name,
-                "base_hash": spec.base_hash,
-                "total": len(runs),
-                "pending": len(todo),
-                "executor": executor,
-                "workers": workers,
-                "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-            }
-        ]
-    )
+    folders = [Path(out) for _, out in sweeps]
+    locks = [FolderLock(out) for out in folders]  # one writer per record; a second sweep is told which process holds it
+    records = [Record(out) for out in folders]
+    runs = [spec.runs() for spec, _ in sweeps]
+    todo = [
+        [r for r in group if r.run_id not in record.finished(spec.metrics)]
+        for group, record, (spec, _) in zip(runs, records, sweeps)
+    ]
+    pending = sum(map(len, todo))
+    size = chunk_size or max(1, min(16, math.ceil(pending / (4 * workers))))
+    chunks = [
+        (g, [(r.index, r.run_id, r.values) for r in group[i : i + size]])
+        for g, group in enumerate(todo)
+        for i in range(0, len(group), size)
+    ]
+    group_of = {r.run_id: g for g, group in enumerate(todo) for r in group}
+    job = Job(tuple(spec.base_dict for spec, _ in sweeps), tuple(spec.metrics for spec, _ in sweeps))
+    invocations = [record.next_invocation() for record in records]
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+    for (spec, _), record, group, left, invocation in zip(sweeps, records, runs, todo, invocations):
+        record.append(
+            [
+                {
+                    "event": "start",
+                    "invocation": invocation,
+                    "sweep": spec.name,
+                    "base_hash": spec.base_hash,
+                    "total": len(group),
+                    "pending": len(left),
+                    "executor": executor,
+                    "workers": workers,
+                    "time": stamp,
+                }
+            ]
+        )
     executing = local(chunks, job, workers) if executor == "local" else ray_tasks(chunks, job, workers, address)
-    computed = 0
+    computed = [0] * len(sweeps)
+    total = sum(map(len, runs))
+    label = desc or (sweeps[0][0].name if len(sweeps) == 1 else f"{len(sweeps)} sweeps")
     with (
         executing as stream,
-        tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run", desc=spec.name, disable=not progress) as bar,
+        tqdm(total=total, initial=total - pending, unit="run", desc=label, disable=not progress) as bar,
     ):
-        for records in stream:
-            for rec in records:
-                rec["invocation"] = invocation
-            record.append(records)
-            computed += len(records)
-            bar.update(len(records))
-    table = results_table(spec, record.finished(spec.metrics))
-    files = write_table(table, out)
-    (out / "sweep_base.toml").write_text(spec.base.to_toml())
-    if plots:
-        from ..plotting.sweep import sweep_figures
+        for batch in stream:
+            g = group_of[batch[0]["run_id"]]  # a chunk holds one sweep's runs
+            for rec in batch:
+                rec["invocation"] = invocations[g]
+            records[g].append(batch)
+            computed[g] += len(batch)
+            bar.update(len(batch))
+    outcomes = []
+    for (spec, _), out, record, group, done, lock, invocation in zip(
+        sweeps, folders, records, runs, computed, locks, invocations
+    ):
+        table = results_table(spec, record.finished(spec.metrics))
+        files = write_table(table, out)
+        (out / "sweep_base.toml").write_text(spec.base.to_toml())
+        if plots:
+            from ..plotting.sweep import sweep_figures
 
-        files += sweep_figures(table, spec.paths, spec.metrics, out / "figures", title=spec.name)
-    failed = sum(t == FAILED for t in table["termination"])
-    lock.release()
-    return SweepOutcome(table, files, len(runs), computed, failed, invocation)
+            files += sweep_figures(table, spec.paths, spec.metrics, out / "figures", title=spec.name)
+        failed = sum(t == FAILED for t in table["termination"])
+        lock.release()
+        outcomes.append(SweepOutcome(table, files, len(group), done, failed, invocation))
+    return outcomes

@@ -68,8 +68,8 @@ class Condition:
 def _unit(seed: int, *key: str) -> float:
     """A uniform number in [−1, 1) from the seed and a name: the same body gets the same draw in
     every configuration."""
-    digest = hashlib.sha256(repr((seed, *key)).encode()).digest()
-    return np.random.default_rng(list(digest)).uniform(-1.0, 1.0)
+    hashed = hashlib.sha256(repr((seed, *key)).encode()).digest()
+    return np.random.default_rng(list(hashed)).uniform(-1.0, 1.0)
 
 
 def uncertain_values(base_dict: dict, seed: int) -> dict:

@@ -38,6 +38,7 @@ COMPILED_SOURCES = (
     "linalg.py",
     "kinematics.py",
     "dynamics.py",
+    "flight.py",
     "stages.py",
     "kernel.py",
     "model/compiled.py",

@@ -44,7 +44,14 @@ STUDY_COLUMNS = (
 # the log columns of each optional physical effect (docs/extending.md, "Adding an effect"): the
 # kernel always writes them; a result shows an effect's columns only when the scenario turns the
 # effect on (Scenario.effects), so with every effect off a run's columns are the study's.
-EFFECT_COLUMNS: dict[str, tuple[str, ...]] = {}
+ROTORS = 8  # the DJI S1000's eight rotors (issue 19; docs/rotors-and-sensing.md)
+EFFECT_COLUMNS: dict[str, tuple[str, ...]] = {
+    # issue 19: the rotors' commanded U1, U2 (the delivered ones are the study's U1, U2), each
+    # rotor's delivered thrust (N, mean over the step) and 1 where the allocation saturated
+    "rotors": ("U1_cmd", "U2_cmd", *(f"rotor_{i + 1}" for i in range(ROTORS)), "rotor_saturated"),
+    # issue 19: the state the controllers see (the true one is x, y, roll, vx, vy, omega)
+    "sensors": ("x_meas", "y_meas", "roll_meas", "vx_meas", "vy_meas", "omega_meas"),
+}
 COLUMNS = STUDY_COLUMNS + tuple(c for cols in EFFECT_COLUMNS.values() for c in cols)
 NCOL = len(COLUMNS)
 DYNAMICS_COLUMNS = ("reaction_force_x", "reaction_force_y", "reaction_moment", "net_moment")
@@ -113,6 +120,39 @@ FLOAT_PARAMETERS = (
     P_EE_LY,
     P_CRASH_ROLL,
 ) = range(len(FLOAT_PARAMETERS))
+# issue 19: the rotors (docs/rotors-and-sensing.md): per rotor its roll-plane lever (m) and its
+# row of the allocation (thrust per N of U1 and per N·m of U2); the thrust limits (N), the
+# largest |U2| the limits allow (N·m), the exact step of the first-order lag on a rise and on a
+# fall (decay e^(−Δt/τ) and step mean τ/Δt (1 − e^(−Δt/τ))) and the largest thrust change per
+# step (N; inf: no rate limit); the sensors: the complementary filter's gain (1/s)
+FLOAT_PARAMETERS += (
+    *(f"rotor_lever_{i}" for i in range(ROTORS)),
+    *(f"rotor_collective_{i}" for i in range(ROTORS)),
+    *(f"rotor_roll_{i}" for i in range(ROTORS)),
+    "rotor_thrust_min",
+    "rotor_thrust_max",
+    "rotor_roll_authority",
+    "rotor_decay_rise",
+    "rotor_mean_rise",
+    "rotor_decay_fall",
+    "rotor_mean_fall",
+    "rotor_max_step",
+    "filter_gain",
+)
+P_ROTOR_LEVER = FLOAT_PARAMETERS.index("rotor_lever_0")
+P_ROTOR_COLLECTIVE = FLOAT_PARAMETERS.index("rotor_collective_0")
+P_ROTOR_ROLL = FLOAT_PARAMETERS.index("rotor_roll_0")
+(
+    P_THRUST_MIN,
+    P_THRUST_MAX,
+    P_ROLL_AUTHORITY,
+    P_DECAY_RISE,
+    P_MEAN_RISE,
+    P_DECAY_FALL,
+    P_MEAN_FALL,
+    P_MAX_STEP,
+    P_FILTER_GAIN,
+) = range(FLOAT_PARAMETERS.index("rotor_thrust_min"), len(FLOAT_PARAMETERS))
 N_PAR = len(FLOAT_PARAMETERS)
 
 # the integer run parameters ``ipar``
@@ -142,6 +182,12 @@ INT_PARAMETERS = (
     I_SYMPLECTIC,
     I_DYNAMICS,
 ) = range(len(INT_PARAMETERS))
+# issue 19: the rotors and the sensors on (1) or off (0); the delays (steps) of the IMU and of
+# the position sensor, the position sensor's sample period (steps) and the delay line's rows
+INT_PARAMETERS += ("rotors", "sensors", "imu_delay", "position_delay", "position_period", "delay_rows")
+I_ROTORS, I_SENSORS, I_IMU_DELAY, I_POS_DELAY, I_POS_PERIOD, I_DELAY_ROWS = range(
+    INT_PARAMETERS.index("rotors"), len(INT_PARAMETERS)
+)
 N_IPAR = len(INT_PARAMETERS)
 
 # the scalars of one run's state and of one step (``Data.s``), by name
@@ -163,19 +209,38 @@ SCALARS = (
     "net",  # N·m, the moment of every body on the UAV
     "saturated",  # 1 when a law saturated at k
     "k_arm",  # kg·m²/s, the arm side's angular momentum (zero torque)
-    "ee_error",
-)  # m, |EE − desired| at k
+    "ee_error",  # m, |EE − desired| at k
+    # issue 19
+    "rotor_saturated",  # 1 when the rotor allocation saturated at k
+    "roll_est",  # rad, the complementary filter's roll estimate at k (before the IMU's delay)
+)
 S = namedtuple("Scalars", SCALARS)(*range(len(SCALARS)))
 N_SCALARS = len(SCALARS)
 
 # the per-step input series ``Data.series[k, ·]`` (float64[steps + 1, N_SERIES]), precomputed in
 # Python from the scenario (seeded noise, a wind field): the loop only reads row k. By name:
 # ``SER.wind_x`` once an effect adds it. Every column is zero when its effect is off.
-SERIES: tuple[str, ...] = ()
+SERIES: tuple[str, ...] = (
+    # issue 19, the sensors (docs/rotors-and-sensing.md): the gyro's white noise and bias
+    # (rad/s), the accelerometer's noise (m/s², body axes), the position sensor's noise (m) and
+    # its velocity's (m/s), world axes
+    "gyro_noise",
+    "gyro_bias",
+    "accel_noise_x",
+    "accel_noise_y",
+    "position_noise_x",
+    "position_noise_y",
+    "velocity_noise_x",
+    "velocity_noise_y",
+)
 SER = namedtuple("Series", SERIES)(*range(len(SERIES)))
 N_SERIES = len(SERIES)
 
 # a law's row in the law tables: law_i[t] = (code, rows, its int parameters…), law_f[t] = its floats
+# issue 19: the channels of the sensors' delay line (Data.delay_line)
+DELAYED = ("roll", "omega", "x", "y", "vx", "vy")
+DL = namedtuple("Delayed", DELAYED)(*range(len(DELAYED)))
+
 LAW_CODE, LAW_ROWS = 0, 1
 LAW_INT_SLOTS = 8
 LAW_FLOAT_SLOTS = 8

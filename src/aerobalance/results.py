@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from ._version import __version__
+from .layout import ROTORS
 from .model import model_description
 from .timeseries import check_formats
 from .timeseries import read as load_timeseries  # noqa: F401  (the reader of what save writes)
@@ -155,6 +156,16 @@ class Result:
             after = self.t >= self.scenario.payload.grasp_time
             off = np.nonzero(after & (self["contact_force"] <= 0))[0]
             s["lift_off_time"] = float(self.t[off[0]]) if len(off) else None
+        rotors = self.scenario.rotors
+        if rotors is not None:  # issue 19
+            s["rotor_saturated_time"] = stats.sumsq("rotor_saturated") * self.scenario.dt
+            s["rotor_min_thrust_margin"] = min(
+                min(rotors.thrust_max - stats.max(f"rotor_{i + 1}"), stats.min(f"rotor_{i + 1}") - rotors.thrust_min)
+                for i in range(ROTORS)
+            )
+        if self.scenario.sensors is not None and steps:
+            s["max_abs_roll_estimate_error"] = float(np.abs(self["roll_meas"] - self["roll"]).max())
+            s["max_abs_position_error"] = float(np.hypot(self["x_meas"] - self["x"], self["y_meas"] - self["y"]).max())
         s["version"] = __version__
         s["scenario_hash"] = self.scenario.hash()
         return s

@@ -15,7 +15,17 @@ from typing import NamedTuple
 import numpy as np
 
 from .jit import no_wrapper
-from .layout import LAW_FLOAT_SLOTS, LAW_INT_SLOTS, LAW_STATE_SLOTS, N_SCALARS, P_IPHI0, S
+from .layout import (
+    DELAYED,
+    I_DELAY_ROWS,
+    LAW_FLOAT_SLOTS,
+    LAW_INT_SLOTS,
+    LAW_STATE_SLOTS,
+    N_SCALARS,
+    P_IPHI0,
+    ROTORS,
+    S,
+)
 
 
 class Data(NamedTuple):
@@ -89,6 +99,9 @@ class Data(NamedTuple):
     react: np.ndarray  # float64[3], reaction wrench of a body set on the UAV
     all_but_base: np.ndarray  # int64[nb], every body but the UAV
     full: np.ndarray  # int64[nb], every body
+    # issue 19: rotors and sensors
+    rotors: np.ndarray  # float64[3, ROTORS]: each rotor's thrust at t_k, its allocated command, its delivered mean (N)
+    delay_line: np.ndarray  # float64[ipar[I_DELAY_ROWS], len(DELAYED)], the sensors' ring buffer
 
 
 @no_wrapper
@@ -172,6 +185,8 @@ def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, ser
         np.zeros(3),
         all_but_base,
         np.ones(nb, np.int64),
+        np.zeros((3, ROTORS)),
+        np.zeros((max(ipar[I_DELAY_ROWS], 1), len(DELAYED))),
     )
 
 

@@ -18,6 +18,7 @@ import tomli_w
 
 from . import schema
 from .balancing import BalancingLaw, law_from_dict
+from .effects import Rotors, Sensors, with_profile
 from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
 from .model.io import dataclass_from_dict
 from .trajectories import FigureEight, Trajectory, trajectory_from_dict
@@ -148,6 +149,10 @@ class Scenario:
     tracking_gain: float = 0.0
     ee_point: str = "ee"
     description: str = ""
+    # issue 19: the rotors between the controller and the UAV, the sensors between the UAV and
+    # the controllers (docs/rotors-and-sensing.md); None: off (the study's ideal plant and state)
+    rotors: Rotors | None = None
+    sensors: Sensors | None = None
 
     def __post_init__(self) -> None:
         for key in ("dt", "duration", "scheme", "tracking_gain"):
@@ -183,7 +188,7 @@ class Scenario:
     def effects(self) -> tuple[str, ...]:
         """The optional physical effects this scenario turns on (keys of
         :data:`aerobalance.layout.EFFECT_COLUMNS`); none in the study's scenarios."""
-        return ()
+        return tuple(name for name in ("rotors", "sensors") if getattr(self, name) is not None)
 
     @property
     def run_duration(self) -> float:
@@ -227,6 +232,10 @@ class Scenario:
         d["bodies"] = {k: list(v) for k, v in dataclasses.asdict(self.bodies).items()}
         if self.payload is not None:
             d["payload"] = dataclasses.asdict(self.payload)
+        for effect in ("rotors", "sensors"):
+            table = getattr(self, effect)
+            if table is not None:
+                d[effect] = {k: v for k, v in dataclasses.asdict(table).items() if v is not None}
         return d
 
     def to_toml(self) -> str:
@@ -257,6 +266,9 @@ _SCENARIO_KEYS = {
     "stops",
     "bodies",
     "payload",
+    "realistic",
+    "rotors",
+    "sensors",
 }
 
 
@@ -264,6 +276,7 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     """Build a :class:`Scenario` from its TOML table, checking every key and value (:mod:`.schema`)."""
     check_keys("scenario", d, _SCENARIO_KEYS)
     schema.check_scenario_dict(d)
+    d = with_profile(d)
     if "model" not in d:
         raise field_error("model", "a [model] table", None)
     ctrl = d.get("controller", {})
@@ -302,6 +315,8 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
         duration=d.get("duration"),
         tracking_gain=d.get("tracking_gain", 0.0),
         ee_point=d.get("ee_point", "ee"),
+        rotors=dataclass_from_dict(Rotors, d["rotors"], "rotors") if "rotors" in d else None,
+        sensors=dataclass_from_dict(Sensors, d["sensors"], "sensors") if "sensors" in d else None,
     )
 
 

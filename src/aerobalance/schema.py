@@ -286,6 +286,32 @@ SCENARIO: dict = {
         "grasp_time": _nonneg("s", TIME, "time of the grasp"),
         "point": Field("name", doc="the model point that grasps"),
     },
+    # issue 19 (docs/rotors-and-sensing.md)
+    "realistic": Field(
+        "choice", choices=("s1000",), doc="a profile: [rotors] and [sensors] at their defaults where not given"
+    ),
+    "rotors": {
+        "diagonal": _pos("m", LENGTH, "motor-to-motor wheelbase of the eight rotors (S1000: 1.045)"),
+        "thrust_min": _nonneg("N", 1e5, "least thrust of one rotor (idle)"),
+        "thrust_max": _pos("N", 1e5, "largest thrust of one rotor, > thrust_min"),
+        "time_constant": _nonneg("s", 10.0, "first-order lag of a rotor's thrust (0: none)"),
+        "rise_time_constant": _nonneg("s", 10.0, "the lag of a rising thrust (absent: time_constant)"),
+        "fall_time_constant": _nonneg("s", 10.0, "the lag of a falling thrust (absent: time_constant)"),
+        "rate_limit": _pos("N/s", 1e9, "largest rate of change of one rotor's thrust (absent: none)"),
+    },
+    "sensors": {
+        "seed": Field("integer", "", 0, 2**63 - 1, doc="seed of every noise series"),
+        "gyro_noise_density": _nonneg("rad/s/√Hz", 1.0, "gyro white noise density"),
+        "gyro_bias_walk": _nonneg("rad/s/√s", 1.0, "gyro bias random walk"),
+        "gyro_bias": Field("number", "rad/s", -1.0, 1.0, doc="gyro bias at the start"),
+        "accel_noise_density": _nonneg("m/s²/√Hz", 10.0, "accelerometer white noise density"),
+        "filter_gain": _nonneg("1/s", 1e3, "complementary filter gain on the accelerometer's roll (0: gyro only)"),
+        "imu_latency": _nonneg("s", 1.0, "delay of the gyro and the roll estimate"),
+        "position_noise": _nonneg("m", 10.0, "σ of a position sample (x, y)"),
+        "velocity_noise": _nonneg("m/s", 10.0, "σ of a velocity sample (x, y)"),
+        "position_rate": _pos("Hz", 1e6, "position sensor output rate"),
+        "position_latency": _nonneg("s", 1.0, "delay of the position sensor"),
+    },
 }
 
 # The plug-ins' parameters, by registry, type and field (tests/test_input.py checks that every

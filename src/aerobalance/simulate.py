@@ -23,6 +23,7 @@ from .balancing import gravity_moment, law_code
 from .balancing.base import split_params
 from .balancing.hooks import plugin_tables
 from .balancing.registry import MAX_PLUGINS, plugins
+from .effects import fill_series, kernel_parameters
 from .model.compiled import CompiledModel, body_mask
 from .model.core import ModelError
 from .results import Result
@@ -217,6 +218,7 @@ def compile_scenario(
         # docs/equations.md, "Payload")
         y_grasp = ee0[1] + offset[min(ipar[L.I_GRASP_STEP], n_steps), 1]
         par[L.P_PAY_YS] = y_grasp + pay.mass * model.gravity / pay.stiffness
+    kernel_parameters(scenario, par, ipar)
     weights = np.asarray(scenario.solver.weights or np.ones(model.n_joints), float)
     lo = np.full(model.n_joints, -np.inf)
     hi = np.full(model.n_joints, np.inf)
@@ -249,7 +251,9 @@ def compile_scenario(
 def effect_series(scenario: Scenario, n_steps: int) -> np.ndarray:
     """The per-step input series of the scenario's effects (:data:`aerobalance.layout.SERIES`),
     float64[steps + 1, N_SERIES]: zero where an effect is off."""
-    return np.zeros((n_steps + 1, L.N_SERIES))
+    series = np.zeros((n_steps + 1, L.N_SERIES))
+    fill_series(scenario, series)
+    return series
 
 
 def log_shape(cs: CompiledScenario) -> tuple[int, int]:

@@ -21,6 +21,7 @@ import numpy as np
 
 from .balancing.dispatch import law_after_dynamics, law_after_solve, law_rows
 from .dynamics import rnea_k, set_reaction_k
+from .flight import rotors_k, sense_k
 from .jit import stage
 from .kinematics import body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k, set_cog_k
 from .layout import (
@@ -35,6 +36,8 @@ from .layout import (
     I_NS_SET,
     I_PAY_ON,
     I_REPORT_SET,
+    I_ROTORS,
+    I_SENSORS,
     I_SOLVER,
     I_SYMPLECTIC,
     I_VEL_LIMITS,
@@ -63,6 +66,7 @@ from .layout import (
     P_PAY_YS,
     P_TRACK_GAIN,
     P_UAV_X,
+    ROTORS,
     SINGULAR,
     UAV_TRANSLATION,
     VELOCITY_LIMIT,
@@ -206,7 +210,12 @@ def post_solve(k, cm, d, plugin_after_solve):
 
 @stage
 def measure(k, cm, d):
-    """*Extension point.* The state the controllers see: exact today (sensors later)."""
+    """*Extension point.* The state the controllers see: exact, or with ``[sensors]`` what the
+    gyro, the accelerometer's complementary filter and the position sensor give, each late by its
+    latency (:func:`aerobalance.flight.sense_k`; docs/rotors-and-sensing.md)."""
+    if d.ipar[I_SENSORS] != 0:
+        sense_k(k, cm.gravity, d.par, d.ipar, d.series, d.qb, d.vb, d.vb_prev, d.s, d.delay_line, d.qb_meas, d.vb_meas)
+        return
     for i in range(3):
         d.qb_meas[i] = d.qb[i]
         d.vb_meas[i] = d.vb[i]
@@ -231,7 +240,12 @@ def controller(k, cm, d):
 
 @stage
 def plant(k, cm, d):
-    """*Extension point.* What reaches the UAV of the commanded U1, U2: all of it today."""
+    """*Extension point.* What reaches the UAV of the commanded U1, U2: all of it, or with
+    ``[rotors]`` what the eight rotors deliver through their limits and lag
+    (:func:`aerobalance.flight.rotors_k`; docs/rotors-and-sensing.md)."""
+    if d.ipar[I_ROTORS] != 0:
+        d.s[S.U1], d.s[S.U2], d.s[S.rotor_saturated] = rotors_k(k, d.par, d.rotors, d.s[S.U1_cmd], d.s[S.U2_cmd])
+        return
     d.s[S.U1] = d.s[S.U1_cmd]
     d.s[S.U2] = d.s[S.U2_cmd]
 
@@ -283,6 +297,13 @@ def log(k, cm, d, row):
     row[COL.uav_momentum] = cm.inertia[0] * d.vb[2]
     row[COL.K_arm] = s[S.k_arm]
     row[COL.ee_error] = s[S.ee_error]
+    # issue 19: rotors and sensors (shown when the scenario turns them on)
+    row[COL.U1_cmd], row[COL.U2_cmd] = s[S.U1_cmd], s[S.U2_cmd]
+    for i in range(ROTORS):
+        row[COL.rotor_1 + i] = d.rotors[2, i]
+    row[COL.rotor_saturated] = s[S.rotor_saturated]
+    row[COL.x_meas], row[COL.y_meas], row[COL.roll_meas] = d.qb_meas[0], d.qb_meas[1], d.qb_meas[2]
+    row[COL.vx_meas], row[COL.vy_meas], row[COL.omega_meas] = d.vb_meas[0], d.vb_meas[1], d.vb_meas[2]
     for j in range(n):
         row[NCOL + j] = d.qm[j]
         row[NCOL + n + j] = d.qd[j]

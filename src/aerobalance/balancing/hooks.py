@@ -56,6 +56,9 @@ _NDIM = {
             "acc",
             "fext",
             "fpt",
+            # issue 19
+            "rotors",
+            "delay_line",
         ),
         2,
     ),

@@ -64,3 +64,33 @@ def add_force(p) -> None:
         help="replace a non-empty --out that does not hold an earlier output of this command (an "
         "earlier output is always replaced as a whole; a run that fails or is interrupted leaves --out as it was)",
     )
+
+
+def add_effects(p) -> None:
+    """The options every running command shares to turn the optional physical effects on for a
+    preset or a scenario file (docs/rotors-and-sensing.md); apply them with :func:`with_effects`."""
+    from ..schema import SCENARIO
+
+    p.add_argument("--rotors", action="store_true", help="the S1000's eight rotors (limits, lag) at their defaults")
+    p.add_argument("--sensors", action="store_true", help="noisy, late sensors and a roll estimate at their defaults")
+    p.add_argument("--realistic", action="store_true", help='the profile realistic = "s1000": --rotors and --sensors')
+    p.add_argument(
+        "--seed", type=checked(SCENARIO["sensors"]["seed"], int), default=None, help="seed of the noise (default 0)"
+    )
+
+
+def with_effects(scenario, args):
+    """``scenario`` with the effects ``args`` (:func:`add_effects`) turn on; a table the scenario
+    already has is kept, and ``--seed`` reseeds its noise."""
+    import dataclasses
+
+    from ..effects import EFFECT_TABLES, PROFILES
+
+    wanted = {name for name in EFFECT_TABLES if getattr(args, name)}
+    if args.realistic:
+        wanted |= set(PROFILES["s1000"])
+    changes = {name: EFFECT_TABLES[name]() for name in wanted if getattr(scenario, name) is None}
+    scenario = scenario.replace(**changes) if changes else scenario
+    if args.seed is not None and scenario.sensors is not None:
+        scenario = scenario.replace(sensors=dataclasses.replace(scenario.sensors, seed=args.seed))
+    return scenario

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import add_force, scenario_arg, seconds
+from . import add_effects, add_force, scenario_arg, seconds, with_effects
 
 
 def add(sub):
@@ -15,6 +15,7 @@ def add(sub):
     p.add_argument("--out", default="out/compare", help="folder for compare.csv, compare.md, roll_overlay.png")
     p.add_argument("--no-plots", action="store_true", help="skip roll_overlay.png")
     add_force(p)
+    add_effects(p)
     p.set_defaults(func=run)
 
 
@@ -24,8 +25,8 @@ def run(args) -> int:
     from ..tables import markdown, write_table
 
     # resolve every argument first: a typo fails in one line before any run
-    baseline = scenario_arg(args.baseline, args.duration)
-    scenarios = [scenario_arg(v, args.duration) for v in args.scenarios]
+    baseline = with_effects(scenario_arg(args.baseline, args.duration), args)
+    scenarios = [with_effects(scenario_arg(v, args.duration), args) for v in args.scenarios]
     out = Path(args.out)
     with staged_folder(out, force=args.force, marker="compare.md") as partial:
         rows, results = compare(scenarios, baseline)

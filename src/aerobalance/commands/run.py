@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import add_force, scenario_arg, seconds
+from . import add_effects, add_force, scenario_arg, seconds, with_effects
 
 
 def add(sub):
@@ -20,6 +20,7 @@ def add(sub):
     p.add_argument("--format", default="csv", help="comma-separated: csv (default), npz, parquet, mat")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     add_force(p)
+    add_effects(p)
     p.set_defaults(func=run)
     q = sub.add_parser("list", help="list the presets")
     q.set_defaults(func=list_presets)
@@ -31,7 +32,7 @@ def run(args) -> int:
     from ..timeseries import check_formats
 
     formats = check_formats(tuple(f.strip() for f in args.format.split(",") if f.strip()) or ("",))
-    scenario = scenario_arg(args.scenario, args.duration)
+    scenario = with_effects(scenario_arg(args.scenario, args.duration), args)
     out = Path(args.out) if args.out else default_folder(scenario.name)
     with staged_folder(out, force=args.force) as partial:
         result = simulate(scenario)

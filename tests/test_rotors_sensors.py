@@ -1,0 +1,245 @@
+"""The rotors and the sensors (issue 19; docs/rotors-and-sensing.md): closed forms of the
+allocation, the lag, the noise and the filter, and the runs they must leave unchanged."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import aerobalance as ab
+from aerobalance import layout as L
+from aerobalance.cli import main
+from aerobalance.effects import Rotors, Sensors, lag_step
+from aerobalance.flight import allocate_k, rotor_lag_k, sense_k
+from aerobalance.model.core import ModelError
+from aerobalance.simulate import effect_series
+
+SPIN = (-1.0) ** np.arange(L.ROTORS)
+
+
+def rotor_par(rotors: Rotors, dt: float = 1e-3) -> np.ndarray:
+    par = np.zeros(L.N_PAR)
+    par[L.P_DT] = dt
+    for i, v in rotors.parameters(dt).items():
+        par[i] = v
+    return par
+
+
+def allocate(rotors, u1, u2):
+    thrust = np.zeros(L.ROTORS)
+    saturated = allocate_k(rotor_par(rotors), u1, u2, thrust)
+    return thrust, saturated
+
+
+def test_the_s1000_rotors_sit_on_its_published_wheelbase():
+    levers = Rotors().levers()
+    # eight arms every 45° from 22.5°: |lever| = R sin 22.5° or R sin 67.5°, R = 1.045 m / 2
+    R = 1.045 / 2
+    assert sorted(np.abs(levers)) == pytest.approx(sorted([R * math.sin(math.radians(22.5))] * 4 + [R * 0.9238795] * 4))
+    assert levers.sum() == pytest.approx(0.0, abs=1e-15)
+
+
+@pytest.mark.parametrize("u1, u2", [(70.6, 0.0), (70.6, 3.0), (40.0, -5.0), (100.0, 12.0)])
+def test_within_the_limits_the_allocation_gives_U1_U2_exactly_at_zero_yaw_and_minimum_norm(u1, u2):
+    rotors = Rotors()
+    thrust, saturated = allocate(rotors, u1, u2)
+    assert saturated == 0.0
+    assert thrust.sum() == pytest.approx(u1, rel=1e-14)
+    assert rotors.levers() @ thrust == pytest.approx(u2, rel=1e-13, abs=1e-13)
+    assert SPIN @ thrust == pytest.approx(0.0, abs=1e-12)
+    # minimum norm: the least-squares solution of the three equations, by an independent solver
+    B = np.vstack([np.ones(L.ROTORS), rotors.levers(), SPIN])
+    best = np.linalg.lstsq(B, [u1, u2, 0.0], rcond=None)[0]
+    assert np.abs(thrust - best).max() <= 1e-12
+
+
+@pytest.mark.parametrize("u1, u2", [(70.6, 40.0), (70.6, -40.0), (220.0, 2.0), (2.0, 1.0), (200.0, 20.0)])
+def test_beyond_the_limits_every_rotor_stays_within_them_and_the_roll_moment_comes_first(u1, u2):
+    rotors = Rotors()
+    thrust, saturated = allocate(rotors, u1, u2)
+    assert saturated == 1.0
+    assert thrust.min() >= rotors.thrust_min - 1e-12
+    assert thrust.max() <= rotors.thrust_max + 1e-12
+    assert SPIN @ thrust == pytest.approx(0.0, abs=1e-12)
+    delivered_u2 = rotors.levers() @ thrust
+    authority = rotors.roll_authority()
+    # roll first: the moment is kept whole if the limits allow it at any collective, else it is
+    # the largest they allow, and only then the collective gives way
+    assert delivered_u2 == pytest.approx(math.copysign(min(abs(u2), authority), u2), rel=1e-12)
+    # the authority is the limit: at it, the rotors span exactly [thrust_min, thrust_max]
+    at_limit, _ = allocate(rotors, u1, math.copysign(authority, u2))
+    assert at_limit.max() - at_limit.min() == pytest.approx(rotors.thrust_max - rotors.thrust_min, rel=1e-12)
+
+
+def test_a_step_in_command_gives_the_first_order_response_63_percent_at_tau():
+    tau, dt = 0.05, 1e-3
+    par = rotor_par(Rotors(time_constant=tau), dt)
+    rotors = np.zeros((3, L.ROTORS))
+    rotors[0] = 5.0
+    rotors[1] = 15.0  # held
+    impulse = 0.0
+    for _ in range(int(round(tau / dt))):
+        impulse += rotor_lag_k(par, rotors)[0] * dt
+    assert rotors[0] == pytest.approx(5.0 + 10.0 * (1 - math.exp(-1)), rel=1e-12)  # 63.2 % at τ
+    # the delivered thrust is the exact mean over each step: its impulse is the integral of T(t)
+    exact = L.ROTORS * (15.0 * tau - 10.0 * tau * (1 - math.exp(-1)))
+    assert impulse == pytest.approx(exact, rel=1e-12)
+
+
+def test_separate_rise_and_fall_constants_and_the_rate_limit():
+    dt = 1e-3
+    par = rotor_par(Rotors(time_constant=0.05, rise_time_constant=0.02, fall_time_constant=0.1, rate_limit=500.0), dt)
+    rotors = np.zeros((3, L.ROTORS))
+    rotors[0, :4], rotors[1, :4] = 5.0, 5.1  # a small rise: the rise constant
+    rotors[0, 4:], rotors[1, 4:] = 5.0, 4.9  # a small fall: the fall constant
+    rotor_lag_k(par, rotors)
+    assert rotors[0, 0] == pytest.approx(5.1 - 0.1 * math.exp(-dt / 0.02), rel=1e-14)
+    assert rotors[0, 7] == pytest.approx(4.9 + 0.1 * math.exp(-dt / 0.1), rel=1e-14)
+    rotors[1] = 25.0  # a large step: at most 500 N/s
+    before = rotors[0].copy()
+    rotor_lag_k(par, rotors)
+    assert rotors[0] - before == pytest.approx(np.full(L.ROTORS, 0.5), rel=1e-12)
+    assert rotors[2] == pytest.approx(before + 0.25, rel=1e-12)
+
+
+def test_lag_step_is_the_exact_discretisation():
+    decay, mean = lag_step(0.05, 1e-3)
+    assert decay == math.exp(-0.02)
+    assert mean == pytest.approx((1 - math.exp(-0.02)) / 0.02, rel=1e-15)
+    assert lag_step(0.0, 1e-3) == (0.0, 0.0)
+
+
+IDEAL_ROTORS = Rotors(thrust_min=0.0, thrust_max=1e9, time_constant=0.0)
+PERFECT_SENSORS = Sensors(
+    gyro_noise_density=0.0,
+    gyro_bias_walk=0.0,
+    accel_noise_density=0.0,
+    filter_gain=0.0,
+    imu_latency=0.0,
+    position_noise=0.0,
+    velocity_noise=0.0,
+    position_rate=1e6,
+    position_latency=0.0,
+)
+
+
+@pytest.mark.parametrize("name", ab.preset_names())
+def test_ideal_rotors_and_perfect_sensors_give_every_preset_todays_results(name):
+    scenario = ab.preset(name, duration=2.0) if not name.startswith("pick/") else ab.preset(name)
+    scenario = scenario.replace(duration=2.0)
+    today = ab.simulate(scenario)
+    sensed = ab.simulate(scenario.replace(sensors=PERFECT_SENSORS))
+    for key in today.columns:  # the filter at K = 0 integrates the true rate: the same bits
+        assert np.array_equal(today[key], sensed[key], equal_nan=True), key
+    rotated = ab.simulate(scenario.replace(rotors=IDEAL_ROTORS))
+    assert rotated.termination == today.termination and len(rotated.t) == len(today.t)
+    assert np.abs(rotated["U1"] - rotated["U1_cmd"]).max() <= 1e-12 * np.abs(today["U1"]).max()
+    for key in ("x", "y", "roll", *scenario.model.joint_names):  # sums of eight thrusts: round-off
+        scale = max(np.abs(today[key]).max(), 1.0)
+        assert np.abs(rotated[key] - today[key]).max() <= 1e-12 * scale, key
+
+
+def test_the_delivered_thrust_drives_the_uav_and_the_summary_reports_the_margin():
+    scenario = ab.preset("sliding-battery", duration=3.0).replace(rotors=Rotors())
+    r = ab.simulate(scenario)
+    thrust = np.column_stack([r[f"rotor_{i + 1}"] for i in range(L.ROTORS)])
+    assert np.abs(thrust.sum(axis=1) - r["U1"]).max() <= 1e-12 * r["U1"].max()
+    assert np.abs(thrust @ Rotors().levers() - r["U2"]).max() <= 1e-12
+    margin = min(Rotors().thrust_max - thrust.max(), thrust.min() - Rotors().thrust_min)
+    assert r.summary["rotor_min_thrust_margin"] == pytest.approx(margin, rel=1e-15)
+    assert r.summary["rotor_saturated_time"] == 0.0
+    # a rotor too weak to hover saturates from the start, and says how long
+    weak = ab.simulate(scenario.replace(rotors=Rotors(thrust_max=8.0)))
+    assert weak.summary["rotor_saturated_time"] > 0
+    assert weak["rotor_1"].max() <= 8.0 + 1e-12
+
+
+# --- sensors --------------------------------------------------------------------------------------
+
+
+def test_noise_sigma_and_bias_walk_statistics_over_long_samples():
+    dt, n = 1e-3, 400_000
+    sensors = Sensors(gyro_noise_density=2e-4, gyro_bias_walk=3e-5, accel_noise_density=2e-3, position_noise=0.01)
+    series = sensors.series(n, dt)
+    # white noise of density N sampled every Δt: σ = N/√Δt (within 4 standard errors of σ)
+    for name, sigma in (
+        ("gyro_noise", 2e-4 / math.sqrt(dt)),
+        ("accel_noise_x", 2e-3 / math.sqrt(dt)),
+        ("position_noise_y", 0.01),
+    ):
+        assert abs(series[name].std() / sigma - 1) < 4 / math.sqrt(2 * n), name
+    # the bias walks: its steps have σ_b √Δt, and its variance grows as σ_b² t
+    steps = np.diff(series["gyro_bias"])
+    assert abs(steps.std() / (3e-5 * math.sqrt(dt)) - 1) < 4 / math.sqrt(2 * n)
+    assert abs(steps.mean()) < 4 * 3e-5 * math.sqrt(dt) / math.sqrt(n)
+    assert series["gyro_bias"][0] == sensors.gyro_bias
+
+
+def test_noise_is_the_same_bits_for_a_seed_and_differs_for_another():
+    scenario = ab.preset("sliding-battery", duration=1.0).replace(sensors=Sensors(seed=3))
+    a, b = ab.simulate(scenario), ab.simulate(scenario)
+    assert all(np.array_equal(a[k], b[k], equal_nan=True) for k in a.columns)
+    other = ab.simulate(scenario.replace(sensors=Sensors(seed=4)))
+    assert not np.array_equal(a["roll"], other["roll"])
+    assert np.array_equal(effect_series(scenario, 10), effect_series(scenario, 10))
+
+
+def sense(sensors: Sensors, n_steps: int, qb_of_k, vb_of_k, series=None, dt=1e-3):
+    """sense_k called from Python on a synthetic true state: the measured (qb, vb) per step."""
+    scenario = ab.preset("sliding-battery", duration=n_steps * dt).replace(sensors=sensors)
+    from aerobalance.simulate import compile_scenario
+
+    cs = compile_scenario(scenario, np.zeros(3 + scenario.model.n_joints))
+    if series is None:
+        series = cs.series
+    s = np.zeros(L.N_SCALARS)
+    delay = np.zeros((cs.ipar[L.I_DELAY_ROWS], len(L.DELAYED)))
+    qb_meas, vb_meas = np.zeros(3), np.zeros(3)
+    out = []
+    vb_prev = np.zeros(3)
+    for k in range(n_steps + 1):
+        qb, vb = np.asarray(qb_of_k(k), float), np.asarray(vb_of_k(k), float)
+        sense_k(k, 9.81, cs.par, cs.ipar, series, qb, vb, vb_prev, s, delay, qb_meas, vb_meas)
+        out.append((qb_meas.copy(), vb_meas.copy()))
+        vb_prev = vb
+    return out
+
+
+def test_every_delay_is_exact_in_steps_and_the_position_is_sampled_and_held():
+    sensors = dataclasses.replace(PERFECT_SENSORS, imu_latency=0.007, position_latency=0.013, position_rate=200.0)
+    out = sense(sensors, 60, lambda k: (0.1 * k, 0.2 * k, 0.0), lambda k: (0.0, 0.0, 0.01 * k))
+    for k, (qb, vb) in enumerate(out):
+        assert vb[2] == 0.01 * max(k - 7, 0)  # the gyro, 7 steps late
+        sample = k - k % 5  # 200 Hz at 1 kHz: every 5th step, held
+        assert qb[0] == 0.1 * max(sample - 13, 0) and qb[1] == 0.2 * max(sample - 13, 0)
+
+
+def test_the_complementary_filter_settles_at_the_bias_over_its_gain():
+    # constant roll, at rest, a gyro bias b: φ̂ → φ + b/K (the filter's steady state, closed form)
+    roll, bias, gain, n = 0.02, 1e-3, 2.0, 20_000
+    sensors = dataclasses.replace(PERFECT_SENSORS, filter_gain=gain, gyro_bias=bias)
+    series = np.zeros((n + 1, L.N_SERIES))
+    series[:, L.SER.gyro_bias] = bias
+    out = sense(sensors, n, lambda k: (0.0, 0.0, roll), lambda k: (0.0, 0.0, 0.0), series)
+    assert out[-1][0][2] == pytest.approx(roll + bias / gain, rel=1e-9)
+    # without a bias the accelerometer's roll at rest is the roll itself
+    series[:] = 0.0
+    out = sense(sensors, 10, lambda k: (0.0, 0.0, roll), lambda k: (0.0, 0.0, 0.0), series)
+    assert out[-1][0][2] == pytest.approx(roll, rel=1e-14)
+
+
+def test_the_realistic_profile_turns_both_on_in_a_file_and_on_the_command_line(tmp_path):
+    text = ab.preset("sliding-battery").to_toml()
+    scenario = ab.loads('realistic = "s1000"\n' + text)
+    assert scenario.effects == ("rotors", "sensors") and scenario.rotors == Rotors()
+    assert ab.loads(scenario.to_toml()) == scenario  # the written file keeps the tables
+    with pytest.raises(ModelError, match="realistic"):
+        ab.loads('realistic = "s900"\n' + text)
+    out = tmp_path / "run"
+    code = main(
+        ["run", "sliding-battery", "--duration", "1", "--realistic", "--seed", "5", "--no-plots", "--out", str(out)]
+    )
+    assert code == 0
+    written = ab.load(out / "scenario.toml")
+    assert written.sensors == Sensors(seed=5) and written.rotors == Rotors()

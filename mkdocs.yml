@@ -77,6 +77,7 @@ nav:
       - Actuator sizing: sizing.md
       - Design optimisation: optimize.md
       - Robustness: robustness.md
+      - Rotors and sensing: rotors-and-sensing.md
   - Extending: extending.md
   - Scenario files: scenario.md
   - Reliability: reliability.md

@@ -21,6 +21,8 @@ import tomli_w
 
 import aerobalance as ab
 from aerobalance import cli, schema
+from aerobalance.effects import Rotors, Sensors
+from aerobalance.layout import NCOL
 from aerobalance.model import ModelError
 from aerobalance.outputs import FolderLock, default_folder, staged_folder, strict_json
 from aerobalance.scenario import scenario_from_dict
@@ -91,7 +93,7 @@ def test_the_step_budget_refuses_a_run_that_needs_more_than_2_gib():
     with pytest.raises(ModelError, match=r"^dt: must be >= 1e-06 s"):
         ab.preset("initial-2r").replace(dt=1e-7)
     s = ab.preset("initial-2r")
-    rows_allowed = schema.LOG_BUDGET_BYTES // (8 * (28 + 4 * s.model.n_joints))
+    rows_allowed = schema.LOG_BUDGET_BYTES // (8 * (NCOL + 4 * s.model.n_joints))
     assert s.replace(duration=(rows_allowed - 1) * s.dt).n_steps == rows_allowed - 1  # at the budget: allowed
     with pytest.raises(ModelError, match=r"^duration: must be <= .* 2 GiB"):
         s.replace(duration=(rows_allowed + 10) * s.dt)
@@ -144,6 +146,8 @@ def test_every_scenario_field_and_plugin_parameter_is_in_the_schema():
         "stops.": sc.Stops,
         "bodies.": sc.BodySets,
         "payload.": sc.Payload,
+        "rotors.": Rotors,
+        "sensors.": Sensors,
     }
     assert schema.fields_missing(parts) == []
 

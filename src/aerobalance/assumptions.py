@@ -25,4 +25,11 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ),
     ("singularity", "condition number of the task matrix above 1e6 ends a run"),
     ("crash", "0.5 m of altitude lost, or a roll beyond 1.2 rad, ends a run"),
+    # issue 19: the rotors and the sensors (docs/rotors-and-sensing.md)
+    ("rotor thrust limits", "26.98 N per rotor (thrust-to-weight 2 at the S1000's 11 kg take-off weight), idle 0.5 N"),
+    ("rotor lag", "first order, τ = 0.05 s for rise and fall, exact per step; no rate limit"),
+    ("rotor layout", "eight rotors on the 1.045 m wheelbase, X configuration (22.5° + 45° i), alternating spins"),
+    ("gyro bias walk", "2e-5 rad/s/√s, zero bias at the start"),
+    ("sensor latency", "IMU 2 ms; position sensor 50 ms at 10 Hz"),
+    ("roll estimate", "complementary filter on the accelerometer's roll, gain 1 /s"),
 )

@@ -11,6 +11,11 @@ COLUMNS = (
     ("first_call_s", "first s", "{:.3f}"),
     ("us_per_step", "us/step", "{:.3f}"),
 )
+# with --realistic: the same preset under realistic = "s1000" (rotors and sensors), and the ratio
+REALISTIC_COLUMNS = (
+    ("realistic_us_per_step", "realistic us/step", "{:.3f}"),
+    ("realistic_ratio", "realistic/ideal", "{:.2f}"),
+)
 MUJOCO_COLUMNS = (
     ("mj_euler", "MJ Euler", "{:.3f}"),
     ("mj_rk4", "MJ RK4", "{:.3f}"),
@@ -27,6 +32,11 @@ def add(sub):
         "--repeat", type=int, default=5, help="timed repetitions (the best counts; with --process the median)"
     )
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rollouts")
+    p.add_argument(
+        "--realistic",
+        action="store_true",
+        help='also time each preset under realistic = "s1000" (rotors and sensors) and give the ratio',
+    )
     p.add_argument(
         "--sweep",
         metavar="SPEC",
@@ -132,12 +142,21 @@ def bench(args) -> int:
     time_scenario(preset(names[0], duration=args.duration), repeat=1)
     print(f"compile (or cache load) of the loop, first preset: {time.perf_counter() - t0:.2f} s")
     columns = COLUMNS
+    if args.realistic:
+        columns += REALISTIC_COLUMNS
     if not args.no_mujoco:
         columns += MUJOCO_COLUMNS
     print(header(columns))
     # ours for every preset first: MuJoCo's rollout leaves threads that would slow what follows
     timed = [(name, preset(name, duration=args.duration)) for name in names]
     timed = [(name, scenario, time_scenario(scenario, repeat=args.repeat)) for name, scenario in timed]
+    if args.realistic:
+        from ..effects import Rotors, Sensors
+
+        for _, scenario, t in timed:
+            real = time_scenario(scenario.replace(rotors=Rotors(), sensors=Sensors()), repeat=args.repeat)
+            t["realistic_us_per_step"] = real["us_per_step"]
+            t["realistic_ratio"] = real["us_per_step"] / t["us_per_step"]
     for name, scenario, t in timed:
         measured = {"preset": name, **t}
         if not args.no_mujoco:

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 import aerobalance as ab
+from aerobalance import kinematics as kin
 from aerobalance import layout as L
 from aerobalance.cli import main
-from aerobalance.effects import Rotors, Sensors, lag_step
-from aerobalance.flight import allocate_k, rotor_lag_k, sense_k
+from aerobalance.effects import Actuator, Rotors, Sensors, default_actuators, lag_step
+from aerobalance.flight import actuator_k, allocate_k, rotor_lag_k, sense_k
 from aerobalance.model.core import ModelError
 from aerobalance.simulate import effect_series
 
@@ -132,6 +133,10 @@ def test_ideal_rotors_and_perfect_sensors_give_every_preset_todays_results(name)
     sensed = ab.simulate(scenario.replace(sensors=PERFECT_SENSORS))
     for key in today.columns:  # the filter at K = 0 integrates the true rate: the same bits
         assert np.array_equal(today[key], sensed[key], equal_nan=True), key
+    unlimited = tuple(Actuator(j) for j in scenario.model.joint_names)  # no limit, no lag: skipped
+    actuated = ab.simulate(scenario.replace(actuators=unlimited))
+    for key in today.columns:
+        assert np.array_equal(today[key], actuated[key], equal_nan=True), key
     rotated = ab.simulate(scenario.replace(rotors=IDEAL_ROTORS))
     assert rotated.termination == today.termination and len(rotated.t) == len(today.t)
     assert np.abs(rotated["U1"] - rotated["U1_cmd"]).max() <= 1e-12 * np.abs(today["U1"]).max()
@@ -232,7 +237,8 @@ def test_the_complementary_filter_settles_at_the_bias_over_its_gain():
 def test_the_realistic_profile_turns_both_on_in_a_file_and_on_the_command_line(tmp_path):
     text = ab.preset("sliding-battery").to_toml()
     scenario = ab.loads('realistic = "s1000"\n' + text)
-    assert scenario.effects == ("rotors", "sensors") and scenario.rotors == Rotors()
+    assert scenario.effects == ("rotors", "sensors", "actuators") and scenario.rotors == Rotors()
+    assert scenario.actuators == default_actuators(scenario.model, scenario.laws)
     assert ab.loads(scenario.to_toml()) == scenario  # the written file keeps the tables
     with pytest.raises(ModelError, match="realistic"):
         ab.loads('realistic = "s900"\n' + text)
@@ -243,3 +249,47 @@ def test_the_realistic_profile_turns_both_on_in_a_file_and_on_the_command_line(t
     assert code == 0
     written = ab.load(out / "scenario.toml")
     assert written.sensors == Sensors(seed=5) and written.rotors == Rotors()
+    assert [a.joint for a in written.actuators] == list(written.model.joint_names)
+
+
+# --- joint actuators --------------------------------------------------------------------------------
+
+
+def test_the_servo_lag_is_exact_and_the_limits_hold():
+    dt, tau = 1e-3, 0.02
+    par = np.zeros(L.N_PAR)
+    for i, v in Actuator("qc", time_constant=tau).parameters(0, dt).items():
+        par[i] = v
+    speed = np.zeros(L.MAX_ACTUATORS)
+    for _ in range(int(round(tau / dt))):
+        _, cut = actuator_k(par, 0, speed, 0.1)
+        assert cut == 0.0
+    assert speed[0] == pytest.approx(0.1 * (1 - math.exp(-1)), rel=1e-12)  # 63.2 % at τ
+    for i, v in Actuator("qc", velocity_limit=0.05, acceleration_limit=2.0).parameters(0, dt).items():
+        par[i] = v
+    speed[0] = 0.0
+    delivered, cut = actuator_k(par, 0, speed, 0.1)
+    assert cut == 1.0 and speed[0] == pytest.approx(2.0 * dt) and delivered == pytest.approx(dt)
+    for _ in range(100):
+        delivered, _ = actuator_k(par, 0, speed, 0.1)
+    assert delivered == 0.05 and speed[0] == 0.05
+
+
+def test_a_balancer_slower_than_its_law_leaves_the_uav_more_roll_reports_it_and_keeps_the_momentum():
+    ideal_scenario = ab.preset("sliding-battery", duration=10.0)
+    ideal = ab.simulate(ideal_scenario)
+    asked = ideal.summary["max_joint_speed"]["qc"]
+    slow = ideal_scenario.replace(actuators=(Actuator("qc", velocity_limit=asked / 3, force_limit=0.01),))
+    r = ab.simulate(slow)
+    assert r.termination == "completed"
+    assert r.summary["max_joint_speed"]["qc"] <= asked / 3 * (1 + 1e-15)
+    assert r.summary["max_abs_roll"] > ideal.summary["max_abs_roll"]
+    assert r.summary["actuator_limited_time"] > 0
+    load = r.summary["actuators"]["qc"]
+    assert load["violations"] > 0 and load["margin"] == pytest.approx(0.01 - load["peak"])
+    # the momentum identity of the core tests: the logged L is H(q) q̇ of the logged (delivered) motion
+    q, qd = r.q(), r.qd()
+    rows = range(0, len(q), 50)
+    recomputed = np.array([kin.momentum(r.model, q[i], qd[i]) for i in rows])
+    logged = np.column_stack([r["Px"], r["Py"], r["K"]])[list(rows)]
+    assert np.abs(recomputed - logged).max() <= 1e-12 * max(np.abs(logged).max(), 1.0)

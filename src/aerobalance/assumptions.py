@@ -32,4 +32,9 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
     ("gyro bias walk", "2e-5 rad/s/√s, zero bias at the start"),
     ("sensor latency", "IMU 2 ms; position sensor 50 ms at 10 Hz"),
     ("roll estimate", "complementary filter on the accelerometer's roll, gain 1 /s"),
+    (
+        "joint actuators",
+        "realistic profile: revolute 2 rad/s, 20 rad/s², 3 N·m; prismatic 0.3 m/s, 5 m/s², 30 N; "
+        "wheel 600 rad/s, 2000 rad/s², 1 N·m; servo lag 0.01 s",
+    ),
 )

@@ -10,6 +10,7 @@ sensors' noise series; the compiled kernels are :mod:`aerobalance.flight`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -18,6 +19,7 @@ import numpy as np
 
 from . import layout as L
 from .model import field_error
+from .model.io import dataclass_from_dict
 
 S1000_DIAGONAL = 1.045  # m, motor-to-motor diagonal wheelbase (DJI S1000 specifications)
 S1000_MAX_TAKEOFF = 11.0  # kg (DJI S1000 specifications)
@@ -183,8 +185,79 @@ class Sensors:
         }
 
 
+@dataclass(frozen=True)
+class Actuator:
+    """One joint's actuator (docs/rotors-and-sensing.md, "Joint actuators"): the solved joint speed
+    is its command, and the joint moves as the actuator can.
+
+    Parameters
+    ----------
+    joint : str
+        The joint it drives.
+    velocity_limit, acceleration_limit : float, optional
+        rad/s or m/s, rad/s² or m/s²; absent: none.
+    time_constant : float
+        s, the servo's first-order lag on the speed command; 0: none.
+    force_limit : float, optional
+        N or N·m the actuator can give: the run's force or torque (inverse dynamics) is checked
+        against it (summary ``actuators``); absent: not checked.
+    """
+
+    joint: str
+    velocity_limit: float | None = None
+    acceleration_limit: float | None = None
+    time_constant: float = 0.0
+    force_limit: float | None = None
+
+    def parameters(self, slot: int, dt: float) -> dict[int, float]:
+        """The kernel's float parameters of actuator ``slot`` at the step ``dt``."""
+        decay, mean = lag_step(self.time_constant, dt)
+        return {
+            L.P_ACT_SPEED + slot: math.inf if self.velocity_limit is None else self.velocity_limit,
+            L.P_ACT_STEP + slot: math.inf if self.acceleration_limit is None else self.acceleration_limit * dt,
+            L.P_ACT_DECAY + slot: decay,
+            L.P_ACT_MEAN + slot: mean,
+        }
+
+
+# plausible actuators for the realistic profile, by joint kind (docs/rotors-and-sensing.md): speed
+# limits from the study's workspace limits (§3.4; the wheel's from the report's 600 rad/s), the
+# rest assumed
+ACTUATOR_DEFAULTS = {
+    "revolute": {"velocity_limit": 2.0, "acceleration_limit": 20.0, "time_constant": 0.01, "force_limit": 3.0},
+    "prismatic": {"velocity_limit": 0.3, "acceleration_limit": 5.0, "time_constant": 0.01, "force_limit": 30.0},
+    "wheel": {"velocity_limit": 600.0, "acceleration_limit": 2000.0, "time_constant": 0.01, "force_limit": 1.0},
+}
+
+
+def default_actuators(model: Any, laws: tuple) -> tuple[Actuator, ...]:
+    """An actuator of the realistic profile on every moving joint (a reaction wheel's joint gets
+    the wheel's)."""
+    wheels = {law.joint for law in laws if law.kind == "reaction-wheel"}
+    out = []
+    for body in model.moving_bodies:
+        name = body.joint.name
+        kind = "wheel" if name in wheels else body.joint.type
+        out.append(Actuator(name, **ACTUATOR_DEFAULTS[kind]))
+    return tuple(out[: L.MAX_ACTUATORS])
+
+
+def actuators_from_dict(d: dict, joints: tuple[str, ...]) -> tuple[Actuator, ...]:
+    """``[actuators.<joint>]`` tables as actuators, in the model's joint order."""
+    for name in d:
+        if name not in joints:
+            raise field_error(f"actuators.{name}", f"a joint of the model {list(joints)}", name)
+    return tuple(dataclass_from_dict(Actuator, {"joint": j, **d[j]}, f"actuators.{j}") for j in joints if j in d)
+
+
+def actuators_to_dict(actuators: tuple[Actuator, ...]) -> dict:
+    return {
+        a.joint: {k: v for k, v in dataclasses.asdict(a).items() if v is not None and k != "joint"} for a in actuators
+    }
+
+
 # the named profiles: what ``realistic = "<name>"`` turns on, each effect at its documented defaults
-PROFILES: dict[str, tuple[str, ...]] = {"s1000": ("rotors", "sensors")}
+PROFILES: dict[str, tuple[str, ...]] = {"s1000": ("rotors", "sensors", "actuators")}
 EFFECT_TABLES: dict[str, type] = {"rotors": Rotors, "sensors": Sensors}
 
 
@@ -198,8 +271,22 @@ def with_profile(d: dict[str, Any]) -> dict[str, Any]:
         raise field_error("realistic", f"one of {', '.join(PROFILES)}", name)
     out = {k: v for k, v in d.items() if k != "realistic"}
     for effect in PROFILES[name]:
-        out.setdefault(effect, {})
+        if effect in EFFECT_TABLES:
+            out.setdefault(effect, {})
+    out.setdefault("actuators", DEFAULT_ACTUATORS)
     return out
+
+
+def realistic(scenario: Any) -> Any:
+    """``scenario`` under the profile ``realistic = "s1000"``: its rotors, sensors and actuators,
+    each at the defaults where the scenario has none."""
+    changes: dict[str, Any] = {name: cls() for name, cls in EFFECT_TABLES.items() if getattr(scenario, name) is None}
+    if not scenario.actuators:
+        changes["actuators"] = default_actuators(scenario.model, scenario.laws)
+    return scenario.replace(**changes)
+
+
+DEFAULT_ACTUATORS = "defaults"  # in a profile-expanded table: default_actuators once the model is built
 
 
 def kernel_parameters(scenario: Any, par: np.ndarray, ipar: np.ndarray) -> None:
@@ -217,6 +304,11 @@ def kernel_parameters(scenario: Any, par: np.ndarray, ipar: np.ndarray) -> None:
         ipar[L.I_IMU_DELAY], ipar[L.I_POS_DELAY], ipar[L.I_POS_PERIOD] = imu, pos, period
         ipar[L.I_DELAY_ROWS] = max(imu, pos) + 1
         par[L.P_FILTER_GAIN] = scenario.sensors.filter_gain
+    ipar[L.I_ACTUATORS] = len(scenario.actuators)
+    for slot, actuator in enumerate(scenario.actuators):
+        ipar[L.I_ACT_JOINT + slot] = scenario.model.joint_index(actuator.joint)
+        for i, v in actuator.parameters(slot, scenario.dt).items():
+            par[i] = v
 
 
 def fill_series(scenario: Any, series: np.ndarray) -> None:

@@ -16,6 +16,10 @@ from .layout import (
     I_IMU_DELAY,
     I_POS_DELAY,
     I_POS_PERIOD,
+    P_ACT_DECAY,
+    P_ACT_MEAN,
+    P_ACT_SPEED,
+    P_ACT_STEP,
     P_DECAY_FALL,
     P_DECAY_RISE,
     P_DT,
@@ -109,6 +113,34 @@ def rotors_k(k, par, rotors, u1_cmd, u2_cmd):
             rotors[0, i] = rotors[1, i]
     u1, u2 = rotor_lag_k(par, rotors)
     return u1, u2, saturated
+
+
+@no_alloc
+def actuator_k(par, a, speed, command):
+    """Joint actuator ``a``'s delivered speed over a step for the solved ``command`` (rad/s or
+    m/s); ``speed[a]`` holds its speed at the end of the last step and is advanced. Returns
+    (delivered, 1.0 when a limit cut it, else 0.0).
+
+    The servo lag is exact for a command held over the step (as the rotors': the end speed
+    c + (v − c) e^(−Δt/τ), the step's mean c + (v − c) τ/Δt (1 − e^(−Δt/τ))); a change beyond the
+    acceleration limit is a ramp at it (the mean its mid-point); the speed limit clips both.
+    """
+    now = speed[a]
+    end = command + (now - command) * par[P_ACT_DECAY + a]
+    delivered = command + (now - command) * par[P_ACT_MEAN + a]
+    cut = 0.0
+    step = par[P_ACT_STEP + a]
+    if abs(end - now) > step:
+        end = now + math.copysign(step, end - now)
+        delivered = 0.5 * (now + end)
+        cut = 1.0
+    limit = par[P_ACT_SPEED + a]
+    if abs(delivered) > limit or abs(end) > limit:
+        end = max(-limit, min(limit, end))
+        delivered = max(-limit, min(limit, delivered))
+        cut = 1.0
+    speed[a] = end
+    return delivered, cut
 
 
 @no_alloc

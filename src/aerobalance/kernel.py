@@ -65,6 +65,7 @@ def steps(cm, d, out, plugins):
         cause = stages.solve(k, cm, d)
         if cause != COMPLETED:
             break
+        stages.actuate(k, cm, d)
         stages.post_solve(k, cm, d, plugin_after_solve)
         stages.measure(k, cm, d)
         stages.outer_controller(k, cm, d)

@@ -45,12 +45,15 @@ STUDY_COLUMNS = (
 # kernel always writes them; a result shows an effect's columns only when the scenario turns the
 # effect on (Scenario.effects), so with every effect off a run's columns are the study's.
 ROTORS = 8  # the DJI S1000's eight rotors (issue 19; docs/rotors-and-sensing.md)
+MAX_ACTUATORS = 8  # joints with an actuator model (issue 19)
 EFFECT_COLUMNS: dict[str, tuple[str, ...]] = {
     # issue 19: the rotors' commanded U1, U2 (the delivered ones are the study's U1, U2), each
     # rotor's delivered thrust (N, mean over the step) and 1 where the allocation saturated
     "rotors": ("U1_cmd", "U2_cmd", *(f"rotor_{i + 1}" for i in range(ROTORS)), "rotor_saturated"),
     # issue 19: the state the controllers see (the true one is x, y, roll, vx, vy, omega)
     "sensors": ("x_meas", "y_meas", "roll_meas", "vx_meas", "vy_meas", "omega_meas"),
+    # issue 19: 1 where a joint actuator's speed or acceleration limit cut the solved motion
+    "actuators": ("actuator_limited",),
 }
 COLUMNS = STUDY_COLUMNS + tuple(c for cols in EFFECT_COLUMNS.values() for c in cols)
 NCOL = len(COLUMNS)
@@ -138,6 +141,12 @@ FLOAT_PARAMETERS += (
     "rotor_mean_fall",
     "rotor_max_step",
     "filter_gain",
+    # the joint actuators, per actuator: speed limit, largest speed change per step (acceleration
+    # limit × Δt), the servo lag's decay e^(−Δt/τ) and step mean τ/Δt (1 − e^(−Δt/τ))
+    *(f"actuator_speed_{i}" for i in range(MAX_ACTUATORS)),
+    *(f"actuator_step_{i}" for i in range(MAX_ACTUATORS)),
+    *(f"actuator_decay_{i}" for i in range(MAX_ACTUATORS)),
+    *(f"actuator_mean_{i}" for i in range(MAX_ACTUATORS)),
 )
 P_ROTOR_LEVER = FLOAT_PARAMETERS.index("rotor_lever_0")
 P_ROTOR_COLLECTIVE = FLOAT_PARAMETERS.index("rotor_collective_0")
@@ -152,7 +161,11 @@ P_ROTOR_ROLL = FLOAT_PARAMETERS.index("rotor_roll_0")
     P_MEAN_FALL,
     P_MAX_STEP,
     P_FILTER_GAIN,
-) = range(FLOAT_PARAMETERS.index("rotor_thrust_min"), len(FLOAT_PARAMETERS))
+) = range(FLOAT_PARAMETERS.index("rotor_thrust_min"), FLOAT_PARAMETERS.index("filter_gain") + 1)
+P_ACT_SPEED = FLOAT_PARAMETERS.index("actuator_speed_0")
+P_ACT_STEP = FLOAT_PARAMETERS.index("actuator_step_0")
+P_ACT_DECAY = FLOAT_PARAMETERS.index("actuator_decay_0")
+P_ACT_MEAN = FLOAT_PARAMETERS.index("actuator_mean_0")
 N_PAR = len(FLOAT_PARAMETERS)
 
 # the integer run parameters ``ipar``
@@ -186,8 +199,12 @@ INT_PARAMETERS = (
 # the position sensor, the position sensor's sample period (steps) and the delay line's rows
 INT_PARAMETERS += ("rotors", "sensors", "imu_delay", "position_delay", "position_period", "delay_rows")
 I_ROTORS, I_SENSORS, I_IMU_DELAY, I_POS_DELAY, I_POS_PERIOD, I_DELAY_ROWS = range(
-    INT_PARAMETERS.index("rotors"), len(INT_PARAMETERS)
+    INT_PARAMETERS.index("rotors"), INT_PARAMETERS.index("delay_rows") + 1
 )
+# issue 19: how many joint actuators, and each one's joint index
+INT_PARAMETERS += ("actuators", *(f"actuator_joint_{i}" for i in range(MAX_ACTUATORS)))
+I_ACTUATORS = INT_PARAMETERS.index("actuators")
+I_ACT_JOINT = INT_PARAMETERS.index("actuator_joint_0")
 N_IPAR = len(INT_PARAMETERS)
 
 # the scalars of one run's state and of one step (``Data.s``), by name
@@ -213,6 +230,7 @@ SCALARS = (
     # issue 19
     "rotor_saturated",  # 1 when the rotor allocation saturated at k
     "roll_est",  # rad, the complementary filter's roll estimate at k (before the IMU's delay)
+    "actuator_limited",  # 1 when a joint actuator's limit cut the solved motion at k
 )
 S = namedtuple("Scalars", SCALARS)(*range(len(SCALARS)))
 N_SCALARS = len(SCALARS)

@@ -166,9 +166,30 @@ class Result:
         if self.scenario.sensors is not None and steps:
             s["max_abs_roll_estimate_error"] = float(np.abs(self["roll_meas"] - self["roll"]).max())
             s["max_abs_position_error"] = float(np.hypot(self["x_meas"] - self["x"], self["y_meas"] - self["y"]).max())
+        if self.scenario.actuators:
+            s["actuator_limited_time"] = stats.sumsq("actuator_limited") * self.scenario.dt
+            s["actuators"] = {a.joint: self._actuator_load(a, stats, dynamics) for a in self.scenario.actuators}
         s["version"] = __version__
         s["scenario_hash"] = self.scenario.hash()
         return s
+
+    def _actuator_load(self, actuator, stats: _ColumnStats, dynamics: bool) -> dict[str, Any]:
+        """A joint actuator's force or torque over the run (the inverse dynamics of the delivered
+        motion, from step 1): peak, RMS, margin to its limit and the steps beyond it."""
+        if not dynamics or not stats.rows:
+            return {"peak": None, "rms": None, "limit": actuator.force_limit, "margin": None, "violations": None}
+        tau = self[f"tau_{actuator.joint}"][1:]
+        peak = float(np.abs(tau).max()) if len(tau) else 0.0
+        limit = actuator.force_limit
+        over = np.nonzero(np.abs(tau) > limit)[0] if limit is not None else np.array([], int)
+        return {
+            "peak": peak,
+            "rms": float(np.sqrt(np.mean(tau**2))) if len(tau) else 0.0,
+            "limit": limit,
+            "margin": None if limit is None else limit - peak,
+            "violations": int(len(over)),
+            "first_violation_time": float(self.t[1 + over[0]]) if len(over) else None,
+        }
 
     def line(self) -> str:
         """A one-line summary for the terminal."""

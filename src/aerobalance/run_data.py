@@ -21,6 +21,7 @@ from .layout import (
     LAW_FLOAT_SLOTS,
     LAW_INT_SLOTS,
     LAW_STATE_SLOTS,
+    MAX_ACTUATORS,
     N_SCALARS,
     P_IPHI0,
     ROTORS,
@@ -102,6 +103,7 @@ class Data(NamedTuple):
     # issue 19: rotors and sensors
     rotors: np.ndarray  # float64[3, ROTORS]: each rotor's thrust at t_k, its allocated command, its delivered mean (N)
     delay_line: np.ndarray  # float64[ipar[I_DELAY_ROWS], len(DELAYED)], the sensors' ring buffer
+    actuator_speed: np.ndarray  # float64[MAX_ACTUATORS], each joint actuator's speed at the end of step k
 
 
 @no_wrapper
@@ -187,6 +189,7 @@ def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, ser
         np.ones(nb, np.int64),
         np.zeros((3, ROTORS)),
         np.zeros((max(ipar[I_DELAY_ROWS], 1), len(DELAYED))),
+        np.zeros(MAX_ACTUATORS),
     )
 
 

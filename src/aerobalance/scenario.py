@@ -18,7 +18,16 @@ import tomli_w
 
 from . import schema
 from .balancing import BalancingLaw, law_from_dict
-from .effects import Rotors, Sensors, with_profile
+from .effects import (
+    DEFAULT_ACTUATORS,
+    Actuator,
+    Rotors,
+    Sensors,
+    actuators_from_dict,
+    actuators_to_dict,
+    default_actuators,
+    with_profile,
+)
 from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
 from .model.io import dataclass_from_dict
 from .trajectories import FigureEight, Trajectory, trajectory_from_dict
@@ -153,6 +162,8 @@ class Scenario:
     # the controllers (docs/rotors-and-sensing.md); None: off (the study's ideal plant and state)
     rotors: Rotors | None = None
     sensors: Sensors | None = None
+    # and the joints' actuators (empty: every joint moves as solved)
+    actuators: tuple[Actuator, ...] = ()
 
     def __post_init__(self) -> None:
         for key in ("dt", "duration", "scheme", "tracking_gain"):
@@ -179,6 +190,10 @@ class Scenario:
             for j, _ in getattr(self.start, key):
                 if j not in self.model.joint_names:
                     raise field_error(f"start.{key}", f"joint names {list(self.model.joint_names)}", j)
+        joints = [a.joint for a in self.actuators]
+        for i, j in enumerate(joints):
+            if j not in self.model.joint_names or j in joints[:i]:
+                raise field_error("actuators", f"distinct joints of the model {list(self.model.joint_names)}", j)
         sets = SetTable(self.model, self.bodies)
         for law in self.laws:
             law.validate(self.model, sets)
@@ -188,7 +203,8 @@ class Scenario:
     def effects(self) -> tuple[str, ...]:
         """The optional physical effects this scenario turns on (keys of
         :data:`aerobalance.layout.EFFECT_COLUMNS`); none in the study's scenarios."""
-        return tuple(name for name in ("rotors", "sensors") if getattr(self, name) is not None)
+        on = tuple(name for name in ("rotors", "sensors") if getattr(self, name) is not None)
+        return on + (("actuators",) if self.actuators else ())
 
     @property
     def run_duration(self) -> float:
@@ -236,6 +252,8 @@ class Scenario:
             table = getattr(self, effect)
             if table is not None:
                 d[effect] = {k: v for k, v in dataclasses.asdict(table).items() if v is not None}
+        if self.actuators:
+            d["actuators"] = actuators_to_dict(self.actuators)
         return d
 
     def to_toml(self) -> str:
@@ -269,6 +287,7 @@ _SCENARIO_KEYS = {
     "realistic",
     "rotors",
     "sensors",
+    "actuators",
 }
 
 
@@ -298,11 +317,18 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     laws = d.get("laws", [])
     if not isinstance(laws, list):
         raise field_error("laws", "an array of tables [[laws]]", laws)
+    model = model_from_dict(d["model"])
+    built_laws = tuple(law_from_dict(x, f"laws[{i}]") for i, x in enumerate(laws))
+    actuators_d = d.get("actuators", {})
+    if actuators_d == DEFAULT_ACTUATORS:
+        actuators = default_actuators(model, built_laws)
+    else:
+        actuators = actuators_from_dict(actuators_d, model.joint_names)
     return Scenario(
         name=d.get("name", "scenario"),
         description=d.get("description", ""),
-        model=model_from_dict(d["model"]),
-        laws=tuple(law_from_dict(x, f"laws[{i}]") for i, x in enumerate(laws)),
+        model=model,
+        laws=built_laws,
         trajectory=trajectory_from_dict(d.get("trajectory", {"type": "figure-eight"})),
         controller=controller,
         solver=dataclass_from_dict(Solver, d.get("solver", {}), "solver"),
@@ -317,6 +343,7 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
         ee_point=d.get("ee_point", "ee"),
         rotors=dataclass_from_dict(Rotors, d["rotors"], "rotors") if "rotors" in d else None,
         sensors=dataclass_from_dict(Sensors, d["sensors"], "sensors") if "sensors" in d else None,
+        actuators=actuators,
     )
 
 

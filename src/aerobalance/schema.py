@@ -312,6 +312,16 @@ SCENARIO: dict = {
         "position_rate": _pos("Hz", 1e6, "position sensor output rate"),
         "position_latency": _nonneg("s", 1.0, "delay of the position sensor"),
     },
+    "actuators": Each(
+        {
+            "velocity_limit": _pos("rad/s or m/s", 1e6, "largest speed the joint's actuator gives (absent: none)"),
+            "acceleration_limit": _pos("rad/s² or m/s²", 1e9, "largest acceleration it gives (absent: none)"),
+            "time_constant": _nonneg("s", 10.0, "first-order servo lag on the speed command (0: none)"),
+            "force_limit": _pos("N or N·m", 1e9, "force or torque it can give, checked over the run (absent: not)"),
+        },
+        max_items=8,
+        what="joint name",
+    ),
 }
 
 # The plug-ins' parameters, by registry, type and field (tests/test_input.py checks that every

@@ -4,7 +4,7 @@ Every stage is a compiled function of ``(k, cm, d, …)``: the step index, the c
 (immutable) and the run's :class:`~aerobalance.run_data.Data` (state and buffers). The loop
 (:func:`aerobalance.kernel.run_k`) calls them in this order:
 
-kinematics → external forces → task rows → solve → post-solve → measure → outer controller →
+kinematics → external forces → task rows → solve → actuate → post-solve → measure → outer controller →
 controller → plant → inverse dynamics → log → stops → integrate.
 
 The stages marked *extension point* are where later physics plugs in without touching a law
@@ -21,7 +21,7 @@ import numpy as np
 
 from .balancing.dispatch import law_after_dynamics, law_after_solve, law_rows
 from .dynamics import rnea_k, set_reaction_k
-from .flight import rotors_k, sense_k
+from .flight import actuator_k, rotors_k, sense_k
 from .jit import stage
 from .kinematics import body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k, set_cog_k
 from .layout import (
@@ -29,6 +29,8 @@ from .layout import (
     COMPLETED,
     CRASH,
     EE_ERROR,
+    I_ACT_JOINT,
+    I_ACTUATORS,
     I_DYNAMICS,
     I_EE_BODY,
     I_GRASP_STEP,
@@ -196,6 +198,20 @@ def solve(k, cm, d):
 
 
 @stage
+def actuate(k, cm, d):
+    """*Extension point.* The joint motion the actuators deliver of the solved q̇: with
+    ``[actuators]``, each one's servo lag, acceleration and speed limits
+    (:func:`aerobalance.flight.actuator_k`; docs/rotors-and-sensing.md); the UAV takes the rest
+    through the momentum (post-solve). Without, every joint moves as solved."""
+    limited = 0.0
+    for a in range(d.ipar[I_ACTUATORS]):
+        j = d.ipar[I_ACT_JOINT + a]
+        d.qd[j], cut = actuator_k(d.par, a, d.actuator_speed, d.qd[j])
+        limited = max(limited, cut)
+    d.s[S.actuator_limited] = limited
+
+
+@stage
 def post_solve(k, cm, d, plugin_after_solve):
     """The base velocity v_b = y − X q̇ (study eq. 2.2.9), then each law's post-solve update."""
     for i in range(3):
@@ -304,6 +320,7 @@ def log(k, cm, d, row):
     row[COL.rotor_saturated] = s[S.rotor_saturated]
     row[COL.x_meas], row[COL.y_meas], row[COL.roll_meas] = d.qb_meas[0], d.qb_meas[1], d.qb_meas[2]
     row[COL.vx_meas], row[COL.vy_meas], row[COL.omega_meas] = d.vb_meas[0], d.vb_meas[1], d.vb_meas[2]
+    row[COL.actuator_limited] = s[S.actuator_limited]
     for j in range(n):
         row[NCOL + j] = d.qm[j]
         row[NCOL + n + j] = d.qd[j]

@@ -73,7 +73,11 @@ def add_effects(p) -> None:
 
     p.add_argument("--rotors", action="store_true", help="the S1000's eight rotors (limits, lag) at their defaults")
     p.add_argument("--sensors", action="store_true", help="noisy, late sensors and a roll estimate at their defaults")
-    p.add_argument("--realistic", action="store_true", help='the profile realistic = "s1000": --rotors and --sensors')
+    p.add_argument(
+        "--realistic",
+        action="store_true",
+        help='the profile realistic = "s1000": --rotors, --sensors and joint actuators',
+    )
     p.add_argument(
         "--seed", type=checked(SCENARIO["sensors"]["seed"], int), default=None, help="seed of the noise (default 0)"
     )
@@ -84,12 +88,13 @@ def with_effects(scenario, args):
     already has is kept, and ``--seed`` reseeds its noise."""
     import dataclasses
 
-    from ..effects import EFFECT_TABLES, PROFILES
+    from ..effects import EFFECT_TABLES, realistic
 
-    wanted = {name for name in EFFECT_TABLES if getattr(args, name)}
     if args.realistic:
-        wanted |= set(PROFILES["s1000"])
-    changes = {name: EFFECT_TABLES[name]() for name in wanted if getattr(scenario, name) is None}
+        scenario = realistic(scenario)
+    changes = {
+        name: cls() for name, cls in EFFECT_TABLES.items() if getattr(args, name) and getattr(scenario, name) is None
+    }
     scenario = scenario.replace(**changes) if changes else scenario
     if args.seed is not None and scenario.sensors is not None:
         scenario = scenario.replace(sensors=dataclasses.replace(scenario.sensors, seed=args.seed))

@@ -35,7 +35,7 @@ def add(sub):
     p.add_argument(
         "--realistic",
         action="store_true",
-        help='also time each preset under realistic = "s1000" (rotors and sensors) and give the ratio',
+        help='also time each preset under realistic = "s1000" (rotors, sensors, actuators) and give the ratio',
     )
     p.add_argument(
         "--sweep",
@@ -151,10 +151,10 @@ def bench(args) -> int:
     timed = [(name, preset(name, duration=args.duration)) for name in names]
     timed = [(name, scenario, time_scenario(scenario, repeat=args.repeat)) for name, scenario in timed]
     if args.realistic:
-        from ..effects import Rotors, Sensors
+        from ..effects import realistic
 
         for _, scenario, t in timed:
-            real = time_scenario(scenario.replace(rotors=Rotors(), sensors=Sensors()), repeat=args.repeat)
+            real = time_scenario(realistic(scenario), repeat=args.repeat)
             t["realistic_us_per_step"] = real["us_per_step"]
             t["realistic_ratio"] = real["us_per_step"] / t["us_per_step"]
     for name, scenario, t in timed:

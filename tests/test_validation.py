@@ -187,3 +187,23 @@ def test_cli_validate_and_export(tmp_path, capsys):
     assert cli.main(["export-mjcf", "reaction-wheel", "--out", str(xml)]) == 0
     m = mujoco.MjModel.from_xml_path(str(xml))
     assert m.nq == 3 + preset("reaction-wheel").model.n_joints
+
+
+@pytest.mark.parametrize("name", ["sliding-battery", "reaction-wheel"])
+def test_the_replay_with_rotors_and_actuators_agrees_and_needs_the_rotors(name):
+    """Issue 19: MuJoCo's UAV driven through its own eight rotors (the same allocation from its own
+    pseudo-inverse, the same lag as MuJoCo ``filterexact`` activations, each thrust applied at its
+    rotor's position by ``mj_applyFT``), the joints following our delivered (actuated) motion."""
+    import dataclasses
+
+    from aerobalance.effects import Rotors, default_actuators
+
+    base = preset(name, duration=10.0)
+    scenario = base.replace(rotors=Rotors(), actuators=default_actuators(base.model, base.laws))
+    result, rep = rp.validate(scenario, TIMESTEP)
+    assert result.termination == "completed" and rep.metrics["passed"], rep.metrics
+    # it can fail: MuJoCo without the rotors' lag does not follow a run that had it
+    if name == "reaction-wheel":
+        blind = rp.replay(dataclasses.replace(result, scenario=scenario.replace(rotors=None)), TIMESTEP)
+        assert not blind.metrics["passed"]
+        assert blind.metrics["max_abs_droll"] > 10 * rep.metrics["max_abs_droll"]

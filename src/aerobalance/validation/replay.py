@@ -24,6 +24,10 @@ engine that shares none of our code (only the model, through :func:`~.mjcf.to_mj
   :func:`~aerobalance.simulate.compile_scenario`): U1 = M g − k_Py (y − y₀) − k_Dy ẏ − k_Iy ∫(y − y₀),
   U2 = −k_Pφ φ − k_Dφ φ̇ − k_Iφ ∫φ. The two integrals are MuJoCo activations (``dyntype=
   "integrator"`` actuators of zero gain), so RK4 integrates them with the rest of the state.
+* **Rotors** where the run has them (``[rotors]``, issue 19): U1, U2 of that controller go
+  through the replay's own minimum-norm allocation to eight MuJoCo ``filterexact`` activations
+  (the rotors' first-order lag), each thrust applied along the UAV's body axis at its rotor's
+  position with ``mj_applyFT``; the generalized force replaces (−U1 sin φ, U1 cos φ, U2).
 * **Payload** forces where the run has them: the ``payload_fx/fy`` columns (N), linearly
   interpolated in time, applied at MuJoCo's end-effector as ``qfrc_applied = Jᵀ F``.
 * **Start:** our q₀, the joint velocities of the spline at t = 0 and the base velocity that makes
@@ -113,11 +117,13 @@ class Replay:
     metrics: dict = field(default_factory=dict)
 
 
-def replay_mjcf(model: Model, timestep: float, integrator: str) -> str:
+def replay_mjcf(model: Model, timestep: float, integrator: str, rotor_tau: float | None = None) -> str:
     """:func:`~.mjcf.to_mjcf` plus the two PID integrators as zero-gain integrator actuators.
 
     ``act[0] = ∫(y − y₀) dt`` (on the base y slide) and ``act[1] = ∫φ dt`` (on the roll hinge):
-    their ``ctrl`` is the integrand, their force is 0.
+    their ``ctrl`` is the integrand, their force is 0. With ``rotor_tau`` (s), eight more
+    zero-gain actuators ``rotor_1…8`` whose activations ``act[2:]`` are the rotors' thrusts, a
+    first-order filter (``filterexact``) of their ``ctrl``, the allocated command.
     """
     root = ET.fromstring(mjcf.to_mjcf(model, timestep, integrator))
     actuators = root.find("actuator")
@@ -133,25 +139,51 @@ def replay_mjcf(model: Model, timestep: float, integrator: str) -> str:
             gainprm="0",
             biastype="none",
         )
+    from ..layout import ROTORS
+
+    for i in range(ROTORS if rotor_tau is not None else 0):
+        ET.SubElement(
+            actuators,
+            "general",
+            name=f"rotor_{i + 1}",
+            joint=roll_name,
+            dyntype="filterexact",
+            dynprm=repr(float(rotor_tau)),
+            gaintype="fixed",
+            gainprm="0",
+            biastype="none",
+        )
     ET.indent(root)
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
 @jitted
-def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, ctrl, Mbb, rhs, ab):
+def _uav_command(qpos, qvel, act, gains, by, br):
+    """The UAV controller's (U1, U2) from MuJoCo's state (study §1.2.3; ``gains`` as in :func:`_control_k`)."""
+    u1 = gains[0] - gains[1] * (qpos[by] - gains[7]) - gains[2] * qvel[by] - gains[3] * act[0]
+    u2 = -gains[4] * qpos[br] - gains[5] * qvel[br] - gains[6] * act[1]
+    return u1, u2
+
+
+@jitted
+def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, rotor_force, ctrl, Mbb, rhs, ab):
     """Generalized forces of one stage into ``ctrl`` (see the module docstring).
 
     ``ref[0|1|2, j]`` are the desired joint positions, velocities, accelerations at stage j;
     ``gains`` = (M g, k_Py, k_Dy, k_Iy, k_Pφ, k_Dφ, k_Iφ, y₀, K_p, K_d); ``idx`` maps our
     coordinates to MuJoCo's dofs; ``qfe`` is the payload's generalized force (MuJoCo order).
+    ``rotor_force`` = (1, F_x, F_y, M) replaces the UAV controller by the rotors' generalized
+    force on the base; (0, …): the controller.
     """
     n = idx.shape[0]
     bx, by, br = idx[0], idx[1], idx[2]
     phi = qpos[br]
-    u1 = gains[0] - gains[1] * (qpos[by] - gains[7]) - gains[2] * qvel[by] - gains[3] * act[0]
-    u2 = -gains[4] * phi - gains[5] * qvel[br] - gains[6] * act[1]
-    fb0 = -u1 * math.sin(phi)
-    fb1 = u1 * math.cos(phi)
+    if rotor_force[0] != 0.0:
+        fb0, fb1, u2 = rotor_force[1], rotor_force[2], rotor_force[3]
+    else:
+        u1, u2 = _uav_command(qpos, qvel, act, gains, by, br)
+        fb0 = -u1 * math.sin(phi)
+        fb1 = u1 * math.cos(phi)
     am = np.empty(n - 3)
     for i in range(3, n):
         d = idx[i]
@@ -183,6 +215,33 @@ def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, ctrl, Mbb, rhs
         ctrl[dr] = s
     ctrl[n] = qpos[by] - gains[7]
     ctrl[n + 1] = phi
+
+
+def rotor_lag(rotors) -> float:
+    """s, the one time constant of the rotors the replay's filters use (MuJoCo's ``filterexact``
+    activation: Ṫ = (c − T)/τ, the same first-order lag integrated by MuJoCo)."""
+    rise = rotors.time_constant if rotors.rise_time_constant is None else rotors.rise_time_constant
+    fall = rotors.time_constant if rotors.fall_time_constant is None else rotors.fall_time_constant
+    if rise != fall or rotors.rate_limit is not None or not rise > 0:
+        raise field_error("rotors", "one time constant > 0 and no rate limit for the MuJoCo replay", (rise, fall))
+    return rise
+
+
+def _allocation(levers: np.ndarray) -> np.ndarray:
+    """The replay's own minimum-norm allocation: the pseudo-inverse of the rotors' [1; lever; spin]
+    rows, its first two columns (thrust per N of U1 and per N·m of U2)."""
+    spin = (-1.0) ** np.arange(len(levers))
+    return np.linalg.pinv(np.vstack([np.ones(len(levers)), levers, spin]))[:, :2]
+
+
+def _rotor_generalized_force(m, d, body: int, levers, thrust, out: np.ndarray) -> None:
+    """MuJoCo's generalized force of the rotors' thrusts into ``out``: each a force along the UAV's
+    body y axis at its body point (lever, 0), through ``mj_applyFT`` (MuJoCo's own Jacobians)."""
+    out[:] = 0.0
+    axes = d.xmat[body].reshape(3, 3)
+    for lever, t in zip(levers, thrust):
+        point = d.xpos[body] + lever * axes[:, 0]
+        mujoco.mj_applyFT(m, d, t * axes[:, 1], np.zeros(3), point, body, out)
 
 
 def _substep(dt: float, timestep: float) -> tuple[float, int]:
@@ -223,7 +282,8 @@ def replay(
         raise field_error("model.joints", f"the run's joints {list(result.model.joint_names)}", list(model.joint_names))
     dt = scenario.dt
     h, per = _substep(dt, timestep)
-    mjm = mujoco.MjModel.from_xml_string(replay_mjcf(model, h, integrator))
+    rotor_tau = rotor_lag(scenario.rotors) if scenario.rotors is not None else None
+    mjm = mujoco.MjModel.from_xml_string(replay_mjcf(model, h, integrator, rotor_tau))
     mjd = mujoco.MjData(mjm)
     idx = mjcf.joint_qpos_indices(model, mjm)
     t = result.t
@@ -281,12 +341,22 @@ def replay(
     Mo = M[np.ix_(idx, idx)]
     vel[:3] = -np.linalg.solve(Mo[:3, :3], Mo[:3, 3:] @ vel[3:])
     mjd.qvel[idx] = vel
-    mjd.act[:] = (0.0, cs.par[K.P_IPHI0])
+    mjd.act[:2] = (0.0, cs.par[K.P_IPHI0])
 
     views = (mjd.qfrc_bias, mjd.qpos, mjd.qvel, mjd.act)
     qfe = mjd.qfrc_applied
     scratch = (mjd.ctrl, np.zeros((3, 3)), np.zeros(3), np.zeros(3))
     half = h / 2
+    rotor_force = np.zeros(4)
+    qfrc_rotors = np.zeros(mjm.nv)
+    uav = mjm.body(model.base.name).id
+    rotors = None
+    if scenario.rotors is not None:  # MuJoCo's own rotors: the UAV controller's command through them
+        levers = scenario.rotors.levers()
+        alloc = _allocation(levers)
+        first = mjm.actuator("rotor_1").id
+        mjd.act[2:] = alloc @ np.array(_uav_command(mjd.qpos, mjd.qvel, mjd.act, gains, idx[1], idx[2]))
+        rotors = (levers, alloc, first)
 
     def control(m, d):
         j = int(round(d.time / half))
@@ -295,7 +365,14 @@ def replay(
             site, fx, fy, jac = payload
             mujoco.mj_jacSite(m, d, jac, None, site)
             qfe[:] = jac[0] * fx[j] + jac[1] * fy[j]
-        _control_k(M, *views, qfe, ref, j, gains, idx, *scratch)
+        if rotors is not None:
+            levers, alloc, first = rotors
+            d.ctrl[first : first + len(levers)] = alloc @ np.array(
+                _uav_command(d.qpos, d.qvel, d.act, gains, idx[1], idx[2])
+            )
+            _rotor_generalized_force(m, d, uav, levers, d.act[2:], qfrc_rotors)
+            rotor_force[:] = (1.0, qfrc_rotors[idx[0]], qfrc_rotors[idx[1]], qfrc_rotors[idx[2]])
+        _control_k(M, *views, qfe, ref, j, gains, idx, rotor_force, *scratch)
 
     out = np.zeros((n_samples, mjm.nq))
     out[0] = mjd.qpos

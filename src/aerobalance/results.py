@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from .balancing import ReactionWheel
+    from .effects import Actuator
     from .model.core import Model
     from .scenario import Scenario
 
@@ -173,7 +174,7 @@ class Result:
         s["scenario_hash"] = self.scenario.hash()
         return s
 
-    def _actuator_load(self, actuator, stats: _ColumnStats, dynamics: bool) -> dict[str, Any]:
+    def _actuator_load(self, actuator: Actuator, stats: _ColumnStats, dynamics: bool) -> dict[str, Any]:
         """A joint actuator's force or torque over the run (the inverse dynamics of the delivered
         motion, from step 1): peak, RMS, margin to its limit and the steps beyond it."""
         if not dynamics or not stats.rows:

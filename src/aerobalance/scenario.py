@@ -18,6 +18,16 @@ import tomli_w
 
 from . import schema
 from .balancing import BalancingLaw, law_from_dict
+from .effects import (
+    DEFAULT_ACTUATORS,
+    Actuator,
+    Rotors,
+    Sensors,
+    actuators_from_dict,
+    actuators_to_dict,
+    default_actuators,
+    with_profile,
+)
 from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
 from .model.io import dataclass_from_dict
 from .trajectories import FigureEight, Trajectory, trajectory_from_dict
@@ -148,6 +158,12 @@ class Scenario:
     tracking_gain: float = 0.0
     ee_point: str = "ee"
     description: str = ""
+    # issue 19: the rotors between the controller and the UAV, the sensors between the UAV and
+    # the controllers (docs/rotors-and-sensing.md); None: off (the study's ideal plant and state)
+    rotors: Rotors | None = None
+    sensors: Sensors | None = None
+    # and the joints' actuators (empty: every joint moves as solved)
+    actuators: tuple[Actuator, ...] = ()
 
     def __post_init__(self) -> None:
         for key in ("dt", "duration", "scheme", "tracking_gain"):
@@ -174,6 +190,10 @@ class Scenario:
             for j, _ in getattr(self.start, key):
                 if j not in self.model.joint_names:
                     raise field_error(f"start.{key}", f"joint names {list(self.model.joint_names)}", j)
+        joints = [a.joint for a in self.actuators]
+        for i, j in enumerate(joints):
+            if j not in self.model.joint_names or j in joints[:i]:
+                raise field_error("actuators", f"distinct joints of the model {list(self.model.joint_names)}", j)
         sets = SetTable(self.model, self.bodies)
         for law in self.laws:
             law.validate(self.model, sets)
@@ -183,7 +203,8 @@ class Scenario:
     def effects(self) -> tuple[str, ...]:
         """The optional physical effects this scenario turns on (keys of
         :data:`aerobalance.layout.EFFECT_COLUMNS`); none in the study's scenarios."""
-        return ()
+        on = tuple(name for name in ("rotors", "sensors") if getattr(self, name) is not None)
+        return on + (("actuators",) if self.actuators else ())
 
     @property
     def run_duration(self) -> float:
@@ -227,6 +248,12 @@ class Scenario:
         d["bodies"] = {k: list(v) for k, v in dataclasses.asdict(self.bodies).items()}
         if self.payload is not None:
             d["payload"] = dataclasses.asdict(self.payload)
+        for effect in ("rotors", "sensors"):
+            table = getattr(self, effect)
+            if table is not None:
+                d[effect] = {k: v for k, v in dataclasses.asdict(table).items() if v is not None}
+        if self.actuators:
+            d["actuators"] = actuators_to_dict(self.actuators)
         return d
 
     def to_toml(self) -> str:
@@ -257,6 +284,10 @@ _SCENARIO_KEYS = {
     "stops",
     "bodies",
     "payload",
+    "realistic",
+    "rotors",
+    "sensors",
+    "actuators",
 }
 
 
@@ -264,6 +295,7 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     """Build a :class:`Scenario` from its TOML table, checking every key and value (:mod:`.schema`)."""
     check_keys("scenario", d, _SCENARIO_KEYS)
     schema.check_scenario_dict(d)
+    d = with_profile(d)
     if "model" not in d:
         raise field_error("model", "a [model] table", None)
     ctrl = d.get("controller", {})
@@ -285,11 +317,18 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     laws = d.get("laws", [])
     if not isinstance(laws, list):
         raise field_error("laws", "an array of tables [[laws]]", laws)
+    model = model_from_dict(d["model"])
+    built_laws = tuple(law_from_dict(x, f"laws[{i}]") for i, x in enumerate(laws))
+    actuators_d = d.get("actuators", {})
+    if actuators_d == DEFAULT_ACTUATORS:
+        actuators = default_actuators(model, built_laws)
+    else:
+        actuators = actuators_from_dict(actuators_d, model.joint_names)
     return Scenario(
         name=d.get("name", "scenario"),
         description=d.get("description", ""),
-        model=model_from_dict(d["model"]),
-        laws=tuple(law_from_dict(x, f"laws[{i}]") for i, x in enumerate(laws)),
+        model=model,
+        laws=built_laws,
         trajectory=trajectory_from_dict(d.get("trajectory", {"type": "figure-eight"})),
         controller=controller,
         solver=dataclass_from_dict(Solver, d.get("solver", {}), "solver"),
@@ -302,6 +341,9 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
         duration=d.get("duration"),
         tracking_gain=d.get("tracking_gain", 0.0),
         ee_point=d.get("ee_point", "ee"),
+        rotors=dataclass_from_dict(Rotors, d["rotors"], "rotors") if "rotors" in d else None,
+        sensors=dataclass_from_dict(Sensors, d["sensors"], "sensors") if "sensors" in d else None,
+        actuators=actuators,
     )
 
 

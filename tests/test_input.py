@@ -148,6 +148,11 @@ def test_every_scenario_field_and_plugin_parameter_is_in_the_schema():
         "payload.": sc.Payload,
         "rotors.": Rotors,
         "sensors.": Sensors,
+        "controller.position.": sc.PositionHold,
+        "wind.": sc.Wind,
+        "wind.gusts.": sc.Gust,
+        "aero.": sc.Aero,
+        "surfaces.": sc.Surface,
     }
     assert schema.fields_missing(parts) == []
 

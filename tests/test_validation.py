@@ -24,7 +24,9 @@ pick/sliding-battery), six orders below the tolerances, at half the cost.
 
 from __future__ import annotations
 
+import dataclasses
 import json
+from dataclasses import replace
 from functools import cache
 
 import mujoco
@@ -36,6 +38,7 @@ from aerobalance.balancing import ZeroReactionTorque
 from aerobalance.results import Result
 from aerobalance.scenario import Solver, Start, Stops
 from aerobalance.validation import replay as rp
+from aerobalance.wind import PositionHold, Wind
 
 TIMESTEP = 5e-4  # s, MuJoCo RK4 step of the tests (see the module docstring)
 SHARE = 0.02  # of our peak (issue 8)
@@ -143,6 +146,47 @@ def test_payload_force_enters_the_replay():
         assert not rp.replay(result, TIMESTEP).metrics["passed"]
     finally:
         validated.cache_clear()  # the cached result was changed
+
+
+WIND = Wind(model="dryden", intensity="moderate", seed=1)  # docs/wind.md, "Validation"
+
+
+@cache
+def validated_in_wind(name: str):
+    scenario = preset(name, duration=10.0)
+    return rp.validate(
+        scenario.replace(wind=WIND, controller=replace(scenario.controller, position=PositionHold())), TIMESTEP
+    )
+
+
+# arm-on-slider-3r crashes at 3.2 s in this wind with the hold (the arm on the slider does not survive
+# a moving roll set-point, still air included: docs/wind.md); the replay of its diverging last
+# second differs by 2.3 % of our peak |y − y₀|, past the 2 %
+DIVERGING_IN_WIND = {"arm-on-slider-3r"}
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason="diverges in the wind"))
+        if n in DIVERGING_IN_WIND
+        else n
+        for n in preset_names()
+    ],
+)
+def test_replay_agrees_with_mujoco_in_moderate_turbulence_with_position_hold(name):
+    """MuJoCo computes the aerodynamic force and the position hold from its own state, with our run's
+    wind series: the same tolerances as in still air (issue 18)."""
+    result, rep = validated_in_wind(name)
+    assert np.abs(result["aero_fx"]).max() > 0.1  # the wind acts
+    assert rep.metrics["passed"], rep.metrics
+
+
+def test_a_replay_in_still_air_does_not_agree_with_a_run_in_wind():
+    """The wind enters the replay: MuJoCo without it (and without the hold) leaves our run in wind."""
+    result, rep = validated_in_wind("sliding-battery")
+    still = dataclasses.replace(result, scenario=preset("sliding-battery", duration=10.0))
+    assert rep.metrics["passed"] and not rp.replay(still, TIMESTEP).metrics["passed"]
 
 
 def test_held_arm_stays_level():

@@ -37,4 +37,21 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
         "realistic profile: revolute 2 rad/s, 20 rad/s², 3 N·m; prismatic 0.3 m/s, 5 m/s², 30 N; "
         "wheel 600 rad/s, 2000 rad/s², 1 N·m; servo lag 0.01 s",
     ),
+    # issue 18 (docs/wind.md), each effect off by default
+    ("calm-air advection", "frozen turbulence passes the UAV at max(|mean wind|, 1 m/s)"),
+    ("wind at the UAV", "the turbulence's u along world x and w along y; the out-of-plane v left out"),
+    (
+        "S1000 drag",
+        "C_d 1.0 both axes; lateral area 0.12 m², vertical 0.30 m²; rotor H-force c_H = 0.03 s/m; "
+        "centre of pressure (0, 0.10) m; ρ = 1.225 kg/m³",
+    ),
+    ("aerodynamic lag", "the forces at k from the UAV velocity and thrust of k − 1 (the hover weight at k = 0)"),
+    (
+        "rotor geometry",
+        "R = 0.19 m (15 in propellers); each side's thrust at body (±0.34, 0.10) m (S1000 arms projected)",
+    ),
+    (
+        "position hold",
+        "PID k_p 0.48 rad/m, k_i 0.20 rad/(m·s), k_d 0.38 rad·s/m (poles at −1.25 rad/s), tilt ±0.35 rad",
+    ),
 )

@@ -570,6 +570,74 @@ def speed_block() -> str:
     return head + "\n".join(markdown_table(Table(columns, rows)))
 
 
+# docs/wind.md (issue 18): the turbulence checked, and one moderate gust on every balancer
+WIND_CHECKS = (("moderate", 10.0), ("moderate", 100.0), ("severe", 10.0))
+# a 1 − cos gust peaking at σ_u of moderate turbulence at 10 m (2.9 m/s), 2 s long, from t = 5 s:
+# `aerobalance compare … --gust 3@5 [--position-hold]`
+WIND_GUST = (5.0, 2.0, (3.0, 0.0))
+WIND_PRESETS = CH23 + tuple(n for n in REDUNDANT if n not in CH23)
+
+
+def turbulence_table(runs: StudyRuns) -> str:
+    """docs/wind.md: Dryden's σ and L and how a 3000 s sample agrees with σ and the spectrum."""
+    from .wind import CHECK_BANDS, Wind, turbulence_agreement
+
+    rows = []
+    for intensity, altitude in WIND_CHECKS:
+        wind = Wind(mean=(10.0, 0.0), model="dryden", intensity=intensity, altitude=altitude, seed=7)
+        sigma_u, sigma_w, length_u, length_w = wind.dryden()
+        check = turbulence_agreement(wind)
+        for component, sigma, length in (("u", sigma_u, length_u), ("w", sigma_w, length_w)):
+            worst = max((abs(r - 1), r) for _, _, r in check[component]["bands"])[1]
+            rows.append(
+                [
+                    f"{intensity}, {altitude:g} m",
+                    component,
+                    f"{sigma:.3g}",
+                    f"{length:.3g}",
+                    f"{check[component]['sigma']:.3f}",
+                    f"{worst:.3f}",
+                ]
+            )
+    head = (
+        f"A 3000 s sample at 0.01 s, mean wind 10 m/s, seed 7; PSD: Welch's estimate averaged over the "
+        f"bands {', '.join(f'{f:g}' for f in CHECK_BANDS)} Hz, the band furthest from the analytic one.\n\n"
+    )
+    header = ["intensity, altitude", "component", "σ (m/s)", "L (m)", "sample std / σ", "PSD / analytic, worst band"]
+    return head + "\n".join(markdown_table(Table(header, rows)))
+
+
+def gust_table(runs: StudyRuns) -> str:
+    """docs/wind.md: every balancer under one moderate gust, without and with the position hold."""
+    from dataclasses import replace
+
+    from .presets import preset
+    from .simulate import simulate
+    from .wind import Gust, PositionHold, Wind
+
+    start, duration, amplitude = WIND_GUST
+    wind = Wind(gusts=(Gust(start, duration, amplitude),))
+    rows = []
+    for name in WIND_PRESETS:
+        base = preset(name, duration=19.0)
+        row = [f"`{name}`"]
+        for hold in (None, PositionHold()):
+            s = simulate(base.replace(wind=wind, controller=replace(base.controller, position=hold))).summary
+            ended = "" if s["termination"] == "completed" else f" ({s['termination']} at {s['simulated_time']:.2f} s)"
+            row += [
+                f"{s['max_abs_roll_deg']:.3g}{ended}",
+                f"{1e3 * s['max_abs_dx']:.4g}",
+                f"{1e3 * s['ee_max_error']:.3g}",
+            ]
+        rows.append(row)
+    header = ["preset"] + [
+        f"{what}, {hold}"
+        for hold in ("free", "held")
+        for what in ("max abs roll (deg)", "max abs dx (mm)", "EE max error (mm)")
+    ]
+    return "\n".join(markdown_table(Table(header, rows)))
+
+
 # block name -> its body from the runs
 BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "study-table": study_table,
@@ -593,6 +661,8 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "sizing-table": sizing_table,
     "battery-mass-table": battery_mass_table,
     "optimize-examples": optimize_examples_table,
+    "wind-turbulence": turbulence_table,
+    "wind-gust": gust_table,
 }
 
 

@@ -54,6 +54,13 @@ EFFECT_COLUMNS: dict[str, tuple[str, ...]] = {
     "sensors": ("x_meas", "y_meas", "roll_meas", "vx_meas", "vy_meas", "omega_meas"),
     # issue 19: 1 where a joint actuator's speed or acceleration limit cut the solved motion
     "actuators": ("actuator_limited",),
+    # issue 18 (docs/wind.md): the wind at the UAV (m/s), the aerodynamic force on the UAV (N, world)
+    # and its moment about the UAV CoG (N·m), the position hold's roll set-point (rad)
+    "wind": ("wind_x", "wind_y"),
+    "aero": ("aero_fx", "aero_fy", "aero_moment"),
+    "position_hold": ("roll_ref",),
+    # the surface effect's extra rotor force on the UAV (N, world) and its moment (N·m)
+    "surfaces": ("surface_fx", "surface_fy", "surface_moment"),
 }
 COLUMNS = STUDY_COLUMNS + tuple(c for cols in EFFECT_COLUMNS.values() for c in cols)
 NCOL = len(COLUMNS)
@@ -98,6 +105,20 @@ FLOAT_PARAMETERS = (
     "ee_local_x",
     "ee_local_y",  # m, the EE point in its body's frame
     "crash_roll",  # rad of roll that is a crash
+    # issue 18 (docs/wind.md): aerodynamics and position hold
+    "drag_lateral",  # kg/m, ½ ρ C_d A along the UAV's body x
+    "drag_vertical",  # kg/m, ½ ρ C_d A along its body y
+    "rotor_drag",  # s/m, c_H of the rotors' H-force c_H U1 v_x
+    "cop_x",
+    "cop_y",  # m, the centre of pressure in the UAV frame
+    "pos_kp",
+    "pos_ki",
+    "pos_kd",  # the position hold's gains (rad/m, rad/(m·s), rad·s/m)
+    "max_tilt",  # rad, its roll set-point limit
+    "floor_y",  # m, world height of the floor (ground effect)
+    "rotor_radius",  # m
+    "rotor_arm",  # m, body x of each rotor side's thrust
+    "rotor_height",  # m, body y of the rotor plane
 )
 (
     P_DT,
@@ -122,6 +143,19 @@ FLOAT_PARAMETERS = (
     P_EE_LX,
     P_EE_LY,
     P_CRASH_ROLL,
+    P_DRAG_X,
+    P_DRAG_Y,
+    P_ROTOR_DRAG,
+    P_COP_X,
+    P_COP_Y,
+    P_POS_KP,
+    P_POS_KI,
+    P_POS_KD,
+    P_MAX_TILT,
+    P_FLOOR_Y,
+    P_ROTOR_R,
+    P_ROTOR_ARM,
+    P_ROTOR_H,
 ) = range(len(FLOAT_PARAMETERS))
 # issue 19: the rotors (docs/rotors-and-sensing.md): per rotor its roll-plane lever (m) and its
 # row of the allocation (thrust per N of U1 and per N·m of U2); the thrust limits (N), the
@@ -181,6 +215,9 @@ INT_PARAMETERS = (
     "grasp_step",
     "symplectic",
     "dynamics",
+    "aero",  # issue 18: aerodynamic forces on (1) or off (0)
+    "position_hold",  # issue 18: the position hold on (1) or off (0)
+    "floor",  # issue 18: the ground effect of a floor on (1) or off (0)
 )
 (
     I_NSTEPS,
@@ -194,6 +231,9 @@ INT_PARAMETERS = (
     I_GRASP_STEP,
     I_SYMPLECTIC,
     I_DYNAMICS,
+    I_AERO,
+    I_POSITION_HOLD,
+    I_FLOOR,
 ) = range(len(INT_PARAMETERS))
 # issue 19: the rotors and the sensors on (1) or off (0); the delays (steps) of the IMU and of
 # the position sensor, the position sensor's sample period (steps) and the delay line's rows
@@ -231,6 +271,15 @@ SCALARS = (
     "rotor_saturated",  # 1 when the rotor allocation saturated at k
     "roll_est",  # rad, the complementary filter's roll estimate at k (before the IMU's delay)
     "actuator_limited",  # 1 when a joint actuator's limit cut the solved motion at k
+    # issue 18: the aerodynamic force on the UAV at k (N, world) and its moment about the UAV CoG
+    # (N·m); the position hold's x integral (m·s, up to k − 1)
+    "aero_fx",
+    "aero_fy",
+    "aero_moment",
+    "ix",
+    "surface_fx",
+    "surface_fy",
+    "surface_moment",  # N, N·m: the surface effect's extra rotor force and moment at k
 )
 S = namedtuple("Scalars", SCALARS)(*range(len(SCALARS)))
 N_SCALARS = len(SCALARS)
@@ -250,6 +299,8 @@ SERIES: tuple[str, ...] = (
     "position_noise_y",
     "velocity_noise_x",
     "velocity_noise_y",
+    "wind_x",  # issue 18: m/s, the wind at the UAV (world)
+    "wind_y",
 )
 SER = namedtuple("Series", SERIES)(*range(len(SERIES)))
 N_SERIES = len(SERIES)

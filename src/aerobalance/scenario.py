@@ -31,6 +31,7 @@ from .effects import (
 from .model import Model, check_keys, field_error, model_from_dict, model_to_dict
 from .model.io import dataclass_from_dict
 from .trajectories import FigureEight, Trajectory, trajectory_from_dict
+from .wind import Aero, Gust, PositionHold, Surface, Wind
 
 
 @dataclass(frozen=True)
@@ -47,12 +48,14 @@ class Controller:
     """UAV control (study §1.2.3, study Table 1.2): altitude → U1, roll → U2; x uncontrolled.
 
     ``feedforward`` adds the hover thrust M g (total mass, payload excluded) to U1; the study
-    does not write it, but without it the UAM falls at t = 0.
+    does not write it, but without it the UAM falls at t = 0. ``position`` (None: off, as in the
+    study) is an outer loop from the x error to the roll set-point (docs/wind.md).
     """
 
     altitude: PID = PID(37.0, 18.0, 8.0)
     roll: PID = PID(40.0, 3.0, 35.0)
     feedforward: bool = True
+    position: PositionHold | None = None
 
 
 SOLVERS = schema.SCENARIO["solver"]["method"].choices
@@ -164,8 +167,14 @@ class Scenario:
     sensors: Sensors | None = None
     # and the joints' actuators (empty: every joint moves as solved)
     actuators: tuple[Actuator, ...] = ()
+    # issue 18 (docs/wind.md): off when None; a wind without an [aero] table acts through its defaults
+    wind: Wind | None = None
+    aero: Aero | None = None
+    surfaces: tuple[Surface, ...] = ()
 
     def __post_init__(self) -> None:
+        if self.wind is not None and self.aero is None:
+            object.__setattr__(self, "aero", Aero())
         for key in ("dt", "duration", "scheme", "tracking_gain"):
             if getattr(self, key) is not None:
                 schema.SCENARIO[key].check(key, getattr(self, key))
@@ -204,7 +213,14 @@ class Scenario:
         """The optional physical effects this scenario turns on (keys of
         :data:`aerobalance.layout.EFFECT_COLUMNS`); none in the study's scenarios."""
         on = tuple(name for name in ("rotors", "sensors") if getattr(self, name) is not None)
-        return on + (("actuators",) if self.actuators else ())
+        on += ("actuators",) if self.actuators else ()
+        mine = {
+            "wind": self.wind,
+            "aero": self.aero,
+            "position_hold": self.controller.position,
+            "surfaces": self.surfaces or None,
+        }
+        return on + tuple(name for name, table in mine.items() if table is not None)
 
     @property
     def run_duration(self) -> float:
@@ -242,6 +258,8 @@ class Scenario:
             "altitude": dataclasses.asdict(self.controller.altitude),
             "roll": dataclasses.asdict(self.controller.roll),
         }
+        if self.controller.position is not None:
+            d["controller"]["position"] = dataclasses.asdict(self.controller.position)
         d["solver"] = {**dataclasses.asdict(self.solver), "weights": list(self.solver.weights)}
         d["start"] = {"ee": list(self.start.ee), "guess": dict(self.start.guess), "fixed": dict(self.start.fixed)}
         d["stops"] = {k: v for k, v in dataclasses.asdict(self.stops).items() if v is not None}
@@ -254,6 +272,12 @@ class Scenario:
                 d[effect] = {k: v for k, v in dataclasses.asdict(table).items() if v is not None}
         if self.actuators:
             d["actuators"] = actuators_to_dict(self.actuators)
+        if self.wind is not None:
+            d["wind"] = _arrays(_without_none(dataclasses.asdict(self.wind)))
+        if self.aero is not None:
+            d["aero"] = _arrays(dataclasses.asdict(self.aero))
+        if self.surfaces:
+            d["surfaces"] = [dataclasses.asdict(surface) for surface in self.surfaces]
         return d
 
     def to_toml(self) -> str:
@@ -265,6 +289,34 @@ class Scenario:
     def hash(self) -> str:
         """SHA-256 (first 16 hex digits) of the resolved scenario."""
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _without_none(d: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in d.items() if v is not None}
+
+
+def _arrays(value: Any) -> Any:
+    """Tuples (of dataclasses.asdict) as TOML arrays, at any depth."""
+    if isinstance(value, dict):
+        return {k: _arrays(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_arrays(v) for v in value]
+    return value
+
+
+def _tables(d: dict[str, Any], key: str, path: str = "") -> list:
+    """The array of tables ``d[key]`` ([] when absent)."""
+    tables = d.get(key, [])
+    if not isinstance(tables, list):
+        raise field_error(f"{path}{key}", f"an array of tables [[{path}{key}]]", tables)
+    return tables
+
+
+def wind_from_dict(d: dict[str, Any]) -> Wind:
+    """The ``[wind]`` table (its ``[[wind.gusts]]`` included)."""
+    gusts = _tables(d, "gusts", "wind.")
+    wind = dataclass_from_dict(Wind, {k: v for k, v in d.items() if k != "gusts"}, "wind")
+    return replace(wind, gusts=tuple(dataclass_from_dict(Gust, g, f"wind.gusts[{i}]") for i, g in enumerate(gusts)))
 
 
 _SCENARIO_KEYS = {
@@ -288,6 +340,9 @@ _SCENARIO_KEYS = {
     "rotors",
     "sensors",
     "actuators",
+    "wind",
+    "aero",
+    "surfaces",
 }
 
 
@@ -299,13 +354,16 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
     if "model" not in d:
         raise field_error("model", "a [model] table", None)
     ctrl = d.get("controller", {})
-    check_keys("controller", ctrl, {"altitude", "roll", "feedforward"})
+    check_keys("controller", ctrl, {"altitude", "roll", "feedforward", "position"})
     controller = Controller(
         altitude=dataclass_from_dict(
             PID, ctrl.get("altitude", dataclasses.asdict(Controller.altitude)), "controller.altitude"
         ),
         roll=dataclass_from_dict(PID, ctrl.get("roll", dataclasses.asdict(Controller.roll)), "controller.roll"),
         feedforward=ctrl.get("feedforward", True),
+        position=dataclass_from_dict(PositionHold, ctrl["position"], "controller.position")
+        if "position" in ctrl
+        else None,
     )
     start_d = d.get("start", {})
     check_keys("start", start_d, {"ee", "guess", "fixed"})
@@ -344,6 +402,9 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
         rotors=dataclass_from_dict(Rotors, d["rotors"], "rotors") if "rotors" in d else None,
         sensors=dataclass_from_dict(Sensors, d["sensors"], "sensors") if "sensors" in d else None,
         actuators=actuators,
+        wind=wind_from_dict(d["wind"]) if "wind" in d else None,
+        aero=dataclass_from_dict(Aero, d["aero"], "aero") if "aero" in d else None,
+        surfaces=tuple(dataclass_from_dict(Surface, x, f"surfaces[{i}]") for i, x in enumerate(_tables(d, "surfaces"))),
     )
 
 

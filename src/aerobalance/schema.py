@@ -167,6 +167,14 @@ class Each:
 
 
 @dataclass(frozen=True)
+class Tables:
+    """An array of tables (``[[wind.gusts]]``), each following ``fields``."""
+
+    fields: dict
+    max_items: int = 64
+
+
+@dataclass(frozen=True)
 class Plugins:
     """A plug-in table (``[trajectory]``) or array of them (``[[laws]]``): ``type`` picks the entry."""
 
@@ -250,6 +258,12 @@ SCENARIO: dict = {
         "altitude": _pid("altitude", "N/m,N·s/m,N/(m·s)"),
         "roll": _pid("roll", "N·m/rad,N·m·s/rad,N·m/(rad·s)"),
         "feedforward": Field("bool", doc="add the hover thrust M g to U1"),
+        "position": {  # issue 18 (docs/wind.md): absent = off
+            "kp": Field("number", "rad/m", -GAIN, GAIN, doc="position hold: roll set-point per m of x error"),
+            "ki": _nonneg("rad/(m·s)", GAIN, "position hold: integral gain (anti-windup at the tilt limit)"),
+            "kd": Field("number", "rad·s/m", -GAIN, GAIN, doc="position hold: roll set-point per m/s of x velocity"),
+            "max_tilt": _pos("rad", 1.5, "position hold: limit of its roll set-point"),
+        },
     },
     "solver": {
         "method": Field(
@@ -321,6 +335,44 @@ SCENARIO: dict = {
         },
         max_items=8,
         what="joint name",
+    ),
+    # issue 18 (docs/wind.md): each table absent = off
+    "wind": {
+        "mean": Field("pair", "m/s", -100.0, 100.0, doc="mean wind, world x and y"),
+        "model": Field("choice", choices=("none", "dryden"), doc="turbulence model (none: mean and gusts only)"),
+        "intensity": Field(
+            "choice", choices=("light", "moderate", "severe"), doc="Dryden intensity, W20 = 15, 30, 45 kt (or w20)"
+        ),
+        "w20": _nonneg("m/s", 100.0, "Dryden: wind speed at 20 ft (or intensity)"),
+        "altitude": Field("number", "m", 3.048, 304.8, doc="Dryden: altitude above ground, 10 to 1000 ft"),
+        "seed": Field("integer", "", 0, 2**63 - 1, doc="seed of the turbulence's random numbers"),
+        "calm_speed": _pos("m/s", 100.0, "least speed the frozen turbulence passes the UAV at"),
+        "gusts": Tables(
+            {
+                "start": _nonneg("s", TIME, "gust start"),
+                "duration": _pos("s", TIME, "gust length (1 − cos, peak at its middle)"),
+                "amplitude": Field("pair", "m/s", -100.0, 100.0, doc="peak gust velocity, world x and y"),
+            }
+        ),
+    },
+    "aero": {
+        "density": _pos("kg/m³", 10.0, "air density"),
+        "cd_lateral": _nonneg("", 10.0, "drag coefficient along the UAV's body x"),
+        "area_lateral": _nonneg("m²", 100.0, "reference area of that drag"),
+        "cd_vertical": _nonneg("", 10.0, "drag coefficient along the UAV's body y"),
+        "area_vertical": _nonneg("m²", 100.0, "reference area of that drag"),
+        "rotor_drag": _nonneg("s/m", 10.0, "c_H of the rotors' H-force c_H U1 v_x"),
+        "cop": Field("pair", "m", -LENGTH, LENGTH, doc="centre of pressure in the UAV frame from its CoG"),
+    },
+    "surfaces": Tables(
+        {
+            "type": Field("choice", choices=("floor",), doc="the surface: a floor (ground effect)"),
+            "position": Field("number", "m", -1e4, 1e4, doc="the floor's world height"),
+            "rotor_radius": _pos("m", LENGTH, "rotor radius R"),
+            "rotor_arm": _pos("m", LENGTH, "body x of each rotor side's thrust, ±"),
+            "rotor_height": Field("number", "m", -LENGTH, LENGTH, doc="body y of the rotor plane"),
+        },
+        max_items=1,
     ),
 }
 
@@ -405,6 +457,11 @@ def _check(path: str, value, spec) -> None:
         for name, sub in value.items():
             Field("name").check(f"{path}.{name}", name)
             _check_table(f"{path}.{name}.", sub, spec.fields)
+    elif isinstance(spec, Tables):
+        if not isinstance(value, list) or len(value) > spec.max_items:
+            raise field_error(path, f"an array of at most {spec.max_items} tables [[{path}]]", value)
+        for i, item in enumerate(value):
+            _check_table(f"{path}[{i}].", item, spec.fields)
     elif isinstance(spec, Plugins):
         items = value if spec.array else [value]
         if spec.array and (not isinstance(value, list) or len(value) > spec.max_items):
@@ -626,6 +683,8 @@ def fields(spec=SCENARIO, prefix: str = ""):
             yield from fields(sub, f"{path}.")
         elif isinstance(sub, Each):
             yield from fields(sub.fields, f"{path}.<{sub.what.replace(' ', '-')}>.")
+        elif isinstance(sub, Tables):
+            yield from fields(sub.fields, f"{path}[].")
         elif isinstance(sub, Plugins):
             for kind, params in PLUGINS[sub.registry].items():
                 yield from fields(params, f"{path}{'[]' if sub.array else ''}.<{kind}>.")
@@ -691,7 +750,7 @@ def fields_missing(parts: dict[str, type]) -> list[str]:
     for prefix, cls in parts.items():
         node = SCENARIO
         for key in prefix.split(".")[:-1]:
-            node = node[key]
+            node = node[key].fields if isinstance(node[key], Tables) else node[key]
         missing += [f"{prefix}{f.name}" for f in dataclasses.fields(cls) if f.name not in node]
     for registry, classes in (("laws", {c.kind: c for c in LAWS}), ("trajectory", {c.type: c for c in TRAJECTORIES})):
         for kind, cls in classes.items():

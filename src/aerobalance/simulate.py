@@ -30,6 +30,7 @@ from .results import Result
 from .run_data import law_tables
 from .scenario import Scenario, SetTable
 from .trajectories import Trajectory
+from .wind import wind_series
 
 # what one kernel run returns: (log rows, cause code, detail (joint index or -1), condition number)
 KernelRun = tuple[np.ndarray, int, int, float]
@@ -219,6 +220,20 @@ def compile_scenario(
         y_grasp = ee0[1] + offset[min(ipar[L.I_GRASP_STEP], n_steps), 1]
         par[L.P_PAY_YS] = y_grasp + pay.mass * model.gravity / pay.stiffness
     kernel_parameters(scenario, par, ipar)
+    if scenario.aero is not None:
+        aero = scenario.aero
+        ipar[L.I_AERO] = 1
+        par[L.P_DRAG_X], par[L.P_DRAG_Y] = aero.drag_factors
+        par[L.P_ROTOR_DRAG] = aero.rotor_drag
+        par[L.P_COP_X], par[L.P_COP_Y] = aero.cop
+    for surface in scenario.surfaces:  # one floor (the schema's limit)
+        ipar[L.I_FLOOR] = 1
+        par[L.P_FLOOR_Y] = surface.position
+        par[[L.P_ROTOR_R, L.P_ROTOR_ARM, L.P_ROTOR_H]] = surface.rotor_radius, surface.rotor_arm, surface.rotor_height
+    if ctrl.position is not None:
+        ipar[L.I_POSITION_HOLD] = 1
+        pos = ctrl.position
+        par[[L.P_POS_KP, L.P_POS_KI, L.P_POS_KD, L.P_MAX_TILT]] = pos.kp, pos.ki, pos.kd, pos.max_tilt
     weights = np.asarray(scenario.solver.weights or np.ones(model.n_joints), float)
     lo = np.full(model.n_joints, -np.inf)
     hi = np.full(model.n_joints, np.inf)
@@ -253,6 +268,10 @@ def effect_series(scenario: Scenario, n_steps: int) -> np.ndarray:
     float64[steps + 1, N_SERIES]: zero where an effect is off."""
     series = np.zeros((n_steps + 1, L.N_SERIES))
     fill_series(scenario, series)
+    if scenario.wind is not None:
+        series[:, [L.SERIES.index("wind_x"), L.SERIES.index("wind_y")]] = wind_series(
+            scenario.wind, n_steps, scenario.dt
+        )
     return series
 
 

@@ -22,7 +22,7 @@ import numpy as np
 from .balancing.dispatch import law_after_dynamics, law_after_solve, law_rows
 from .dynamics import rnea_k, set_reaction_k
 from .flight import actuator_k, rotors_k, sense_k
-from .jit import stage
+from .jit import no_alloc, stage
 from .kinematics import body_point_k, cog_jacobians_k, frames_k, inv3_k, momentum_matrix_k, point_jacobian_k, set_cog_k
 from .layout import (
     COL,
@@ -31,12 +31,15 @@ from .layout import (
     EE_ERROR,
     I_ACT_JOINT,
     I_ACTUATORS,
+    I_AERO,
     I_DYNAMICS,
     I_EE_BODY,
+    I_FLOOR,
     I_GRASP_STEP,
     I_JOINT_LIMITS,
     I_NS_SET,
     I_PAY_ON,
+    I_POSITION_HOLD,
     I_REPORT_SET,
     I_ROTORS,
     I_SENSORS,
@@ -48,27 +51,41 @@ from .layout import (
     NCOL,
     NONFINITE,
     P_COND,
+    P_COP_X,
+    P_COP_Y,
     P_CRASH,
     P_CRASH_ROLL,
     P_DAMPING,
+    P_DRAG_X,
+    P_DRAG_Y,
     P_DT,
     P_EE_ERR,
     P_EE_LX,
     P_EE_LY,
     P_FF_MASS,
+    P_FLOOR_Y,
     P_KDR,
     P_KDY,
     P_KIR,
     P_KIY,
     P_KPR,
     P_KPY,
+    P_MAX_TILT,
     P_NS_GAIN,
     P_PAY_K,
     P_PAY_MASS,
     P_PAY_YS,
+    P_POS_KD,
+    P_POS_KI,
+    P_POS_KP,
+    P_ROTOR_ARM,
+    P_ROTOR_DRAG,
+    P_ROTOR_H,
+    P_ROTOR_R,
     P_TRACK_GAIN,
     P_UAV_X,
     ROTORS,
+    SER,
     SINGULAR,
     UAV_TRANSLATION,
     VELOCITY_LIMIT,
@@ -128,6 +145,69 @@ def external_forces(k, cm, d):
         d.s[S.contact] = contact
     d.s[S.fx] = fx
     d.s[S.fy] = fy
+    if d.ipar[I_AERO] != 0:
+        aerodynamics(k, cm, d)
+    if d.ipar[I_FLOOR] != 0:
+        ground_effect(k, cm, d)
+
+
+@no_alloc
+def ground_effect_ratio(height, radius):
+    """T_IGE / T_OGE of a rotor of ``radius`` at ``height`` above the ground (m), Cheeseman and
+    Bennett (ARC R&M 3021, 1955): 1 / (1 − (R / 4z)²); held at its z = R/2 value (4/3) closer in,
+    where the image-rotor model it comes from no longer holds (and it diverges at z = R/4)."""
+    z = max(height, 0.5 * radius)
+    q = radius / (4.0 * z)
+    return 1.0 / (1.0 - q * q)
+
+
+@stage
+def ground_effect(k, cm, d):
+    """The floor's ground effect at k, per rotor side (docs/wind.md, "Surface effects"): each side's
+    thrust T± = U1/2 ± U2/(2 a) (rotors at body (±a, h)) gains (ratio − 1) T± along body y, with the
+    Cheeseman–Bennett ratio at that side's rotor height above the floor; the two make a force and,
+    when the UAV is tilted, a moment (the lower side gains more). The last step's U1, U2 (the hover
+    weight at k = 0), as the aerodynamic forces."""
+    cphi, sphi = d.cs[0, 0], d.cs[0, 1]
+    arm, height, radius = d.par[P_ROTOR_ARM], d.par[P_ROTOR_H], d.par[P_ROTOR_R]
+    U1 = d.s[S.U1] if k > 0 else d.par[P_FF_MASS] * cm.gravity
+    U2 = d.s[S.U2] if k > 0 else 0.0
+    lift = 0.0
+    moment = 0.0
+    for side in range(2):
+        sign = 2.0 * side - 1.0
+        rotor_y = d.qb[1] + sphi * sign * arm + cphi * height
+        extra = (ground_effect_ratio(rotor_y - d.par[P_FLOOR_Y], radius) - 1.0) * (0.5 * U1 + sign * U2 / (2.0 * arm))
+        lift += extra
+        moment += sign * arm * extra
+    d.s[S.surface_fx] = -sphi * lift
+    d.s[S.surface_fy] = cphi * lift
+    d.s[S.surface_moment] = moment
+
+
+@stage
+def aerodynamics(k, cm, d):
+    """The aerodynamic force on the UAV at k and its moment about the UAV CoG (docs/wind.md,
+    "Aerodynamic forces"), from the air velocity relative to the UAV in its body axes (u along body
+    x, w along body y): quadratic drag ½ ρ C_d A |·|· on each axis and the rotors' H-force
+    c_H U1 u along body x, acting at the centre of pressure. The UAV velocity and the thrust are
+    the last step's (explicit in them, as the payload's acceleration is; the hover weight at k = 0):
+    the forces at k are needed before q̇_k and U1_k are known."""
+    cphi, sphi = d.cs[0, 0], d.cs[0, 1]
+    air_x = d.series[k, SER.wind_x] - d.vb[0]
+    air_y = d.series[k, SER.wind_y] - d.vb[1]
+    u = cphi * air_x + sphi * air_y
+    w = -sphi * air_x + cphi * air_y
+    thrust = d.s[S.U1] if k > 0 else d.par[P_FF_MASS] * cm.gravity
+    fu = d.par[P_DRAG_X] * abs(u) * u + d.par[P_ROTOR_DRAG] * thrust * u
+    fw = d.par[P_DRAG_Y] * abs(w) * w
+    fx = cphi * fu - sphi * fw
+    fy = sphi * fu + cphi * fw
+    rx = cphi * d.par[P_COP_X] - sphi * d.par[P_COP_Y]
+    ry = sphi * d.par[P_COP_X] + cphi * d.par[P_COP_Y]
+    d.s[S.aero_fx] = fx
+    d.s[S.aero_fy] = fy
+    d.s[S.aero_moment] = rx * fy - ry * fx
 
 
 @stage
@@ -239,8 +319,20 @@ def measure(k, cm, d):
 
 @stage
 def outer_controller(k, cm, d):
-    """*Extension point.* The roll set-point of an outer loop: none today (the study lets x drift)."""
-    d.s[S.roll_ref] = 0.0
+    """*Extension point.* The roll set-point of the outer loop: 0 (the study lets x drift), or the
+    position hold's (docs/wind.md, "Position hold"): a PID on the measured x error from the start,
+    φ_ref = k_p e_x + k_i ∫e_x + k_d ẋ, limited to ±max_tilt; the integral stops while the limit
+    holds and the error would push further into it (conditional-integration anti-windup)."""
+    if d.ipar[I_POSITION_HOLD] == 0:
+        d.s[S.roll_ref] = 0.0
+        return
+    par, s = d.par, d.s
+    ex = d.qb_meas[0] - s[S.x0]
+    wanted = par[P_POS_KP] * ex + par[P_POS_KI] * s[S.ix] + par[P_POS_KD] * d.vb_meas[0]
+    limit = par[P_MAX_TILT]
+    s[S.roll_ref] = min(max(wanted, -limit), limit)
+    if not ((wanted > limit and ex > 0.0) or (wanted < -limit and ex < 0.0)):
+        s[S.ix] += par[P_DT] * ex
 
 
 @stage
@@ -283,6 +375,16 @@ def inverse_dynamics(k, cm, d, plugin_after_dynamics):
     d.fext[ee_body, 1] = d.s[S.fy]
     d.fpt[ee_body, 0] = d.ee[0]
     d.fpt[ee_body, 1] = d.ee[1]
+    if d.ipar[I_AERO] != 0 or d.ipar[I_FLOOR] != 0:
+        # the aerodynamic and surface wrench on the UAV as one force on its line of action
+        fx = d.s[S.aero_fx] + d.s[S.surface_fx]
+        fy = d.s[S.aero_fy] + d.s[S.surface_fy]
+        moment = d.s[S.aero_moment] + d.s[S.surface_moment]
+        f2 = fx * fx + fy * fy
+        d.fext[0, 0] = fx
+        d.fext[0, 1] = fy
+        d.fpt[0, 0] = d.p[0, 0] + (moment * fy / f2 if f2 > 0.0 else 0.0)
+        d.fpt[0, 1] = d.p[0, 1] - (moment * fx / f2 if f2 > 0.0 else 0.0)
     rnea_k(cm, d.cs, d.p, d.c, d.vb, d.ab, d.qd, d.qdd, d.fext, d.fpt, d.tau, d.wrench, d.acc)
     for t in range(d.law_i.shape[0]):
         law_after_dynamics(k, cm, d, t, plugin_after_dynamics)
@@ -321,6 +423,11 @@ def log(k, cm, d, row):
     row[COL.x_meas], row[COL.y_meas], row[COL.roll_meas] = d.qb_meas[0], d.qb_meas[1], d.qb_meas[2]
     row[COL.vx_meas], row[COL.vy_meas], row[COL.omega_meas] = d.vb_meas[0], d.vb_meas[1], d.vb_meas[2]
     row[COL.actuator_limited] = s[S.actuator_limited]
+    row[COL.wind_x], row[COL.wind_y] = d.series[k, SER.wind_x], d.series[k, SER.wind_y]
+    row[COL.aero_fx], row[COL.aero_fy], row[COL.aero_moment] = s[S.aero_fx], s[S.aero_fy], s[S.aero_moment]
+    row[COL.roll_ref] = s[S.roll_ref]
+    row[COL.surface_fx], row[COL.surface_fy] = s[S.surface_fx], s[S.surface_fy]
+    row[COL.surface_moment] = s[S.surface_moment]
     for j in range(n):
         row[NCOL + j] = d.qm[j]
         row[NCOL + n + j] = d.qd[j]
@@ -363,7 +470,9 @@ def stops(k, cm, d):
 @stage
 def integrate(k, cm, d):
     """From k to k + 1 (explicit Euler; study §2.2, eqs 2.2.10–2.2.14; docs/equations.md,
-    "Momentum update"): the momentum with U_k, gravity and the external forces at k, the EE
+    "Momentum update"): the momentum with U_k, gravity and the external forces at k (the
+    payload's on the EE, the aerodynamic and the surface force and moment on the UAV: zero when
+    off), the EE
     velocity kept for the payload's acceleration, the PID integrals, then the positions."""
     dt, g, s = d.par[P_DT], cm.gravity, d.s
     cphi, sphi = d.cs[0, 0], d.cs[0, 1]
@@ -372,9 +481,9 @@ def integrate(k, cm, d):
     vxp = vb[0] * L[1] - vb[1] * L[0]
     dxm = ee[0] - qb[0]
     dym = ee[1] - qb[1]
-    L[0] += dt * (-U1 * sphi + fx)
-    L[1] += dt * (U1 * cphi - d.Hb[0, 0] * g + fy)
-    L[2] += dt * (U2 + dxm * fy - dym * fx - vxp)
+    L[0] += dt * (-U1 * sphi + fx + s[S.aero_fx] + s[S.surface_fx])
+    L[1] += dt * (U1 * cphi - d.Hb[0, 0] * g + fy + s[S.aero_fy] + s[S.surface_fy])
+    L[2] += dt * (U2 + dxm * fy - dym * fx - vxp + s[S.aero_moment] + s[S.surface_moment])
     if d.ipar[I_SYMPLECTIC] == 0:
         L[2] -= dt * g * d.Hb[1, 2]
     d.ve_prev2[0], d.ve_prev2[1] = d.ve_prev[0], d.ve_prev[1]

@@ -16,6 +16,13 @@ REALISTIC_COLUMNS = (
     ("realistic_us_per_step", "realistic us/step", "{:.3f}"),
     ("realistic_ratio", "realistic/ideal", "{:.2f}"),
 )
+# with --with-effects: each preset timed in moderate turbulence with the aerodynamic forces and the
+# position hold too (issue 18; a run they make end early is timed over its own steps)
+EFFECT_COLUMNS = (
+    ("steps_effects", "steps, effects", None),
+    ("us_effects", "us/step, effects", "{:.3f}"),
+    ("effects_ratio", "effects/plain", "{:.2f}"),
+)
 MUJOCO_COLUMNS = (
     ("mj_euler", "MJ Euler", "{:.3f}"),
     ("mj_rk4", "MJ RK4", "{:.3f}"),
@@ -64,6 +71,12 @@ def add(sub):
         help="with --process: comma-separated targets (compile, run, run_figures, list, help, reproduce; default all)",
     )
     p.add_argument("--json", metavar="FILE", help="with --process: also write the figures as JSON")
+    p.add_argument(
+        "--with-effects",
+        action="store_true",
+        help="also time each preset in moderate Dryden turbulence (seed 0) with the S1000 aerodynamics and "
+        "the position hold (docs/wind.md), and print the ratio",
+    )
     p.set_defaults(func=bench)
 
 
@@ -122,6 +135,16 @@ def bench_robustness(args) -> int:
     return 0
 
 
+def in_wind(scenario):
+    """The scenario in moderate turbulence with the aerodynamic defaults and the position hold."""
+    from dataclasses import replace
+
+    from ..wind import PositionHold, Wind
+
+    controller = replace(scenario.controller, position=PositionHold())
+    return scenario.replace(wind=Wind(model="dryden", intensity="moderate"), controller=controller)
+
+
 def bench(args) -> int:
     if args.repeat < 1:
         raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
@@ -144,6 +167,9 @@ def bench(args) -> int:
     columns = COLUMNS
     if args.realistic:
         columns += REALISTIC_COLUMNS
+    effects = args.with_effects
+    if effects:
+        columns += EFFECT_COLUMNS
     if not args.no_mujoco:
         columns += MUJOCO_COLUMNS
     print(header(columns))
@@ -157,6 +183,12 @@ def bench(args) -> int:
             real = time_scenario(realistic(scenario), repeat=args.repeat)
             t["realistic_us_per_step"] = real["us_per_step"]
             t["realistic_ratio"] = real["us_per_step"] / t["us_per_step"]
+    if effects:  # and in the wind (the same preset, the same process, before MuJoCo)
+        for _, scenario, t in timed:
+            windy = time_scenario(in_wind(scenario), repeat=args.repeat)
+            t["steps_effects"] = windy["steps"]
+            t["us_effects"] = windy["us_per_step"]
+            t["effects_ratio"] = windy["us_per_step"] / t["us_per_step"]
     for name, scenario, t in timed:
         measured = {"preset": name, **t}
         if not args.no_mujoco:

@@ -1,4 +1,4 @@
-"""``aerobalance compare PRESET… [--duration S] [--baseline initial-2r] [--out DIR]``."""
+"""``aerobalance compare PRESET… [--duration S] [--baseline initial-2r] [--out DIR] [--wind …]``."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ def add(sub):
     p.add_argument("--duration", type=seconds(), default=19.0, help="figure-eight period / run length, s (default 19)")
     p.add_argument("--baseline", default="initial-2r", help="preset or .toml the ratios refer to (default initial-2r)")
     p.add_argument("--out", default="out/compare", help="folder for compare.csv, compare.md, roll_overlay.png")
-    p.add_argument("--no-plots", action="store_true", help="skip roll_overlay.png")
+    p.add_argument("--no-plots", action="store_true", help="skip roll_overlay.png (and wind_overlay.png)")
     add_force(p)
     add_effects(p)
     p.set_defaults(func=run)
@@ -35,9 +35,11 @@ def run(args) -> int:
             "(> 1: the preset does better by that factor).\n\n"
         )
         if not args.no_plots:
-            from ..plotting.compare import roll_overlay
+            from ..plotting.compare import roll_overlay, wind_overlay
 
             roll_overlay(results, partial / "roll_overlay.png")
+            if any("wind" in r.scenario.effects for r in results):
+                wind_overlay(results, partial / "wind_overlay.png")
         write_table(rows, partial, "compare", COLUMNS, preamble=preamble)
     print(markdown(rows, COLUMNS), end="")
     print(f"wrote {out}/")

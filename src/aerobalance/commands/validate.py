@@ -1,4 +1,4 @@
-"""``aerobalance validate PRESET|FILE.toml [--duration S] [--out DIR] [--all] [--dt-study]``.
+"""``aerobalance validate PRESET|FILE.toml [--duration S] [--out DIR] [--all] [--dt-study] [--wind …]``.
 
 Runs the scenario, replays it in MuJoCo (:mod:`aerobalance.validation.replay`) and prints and
 writes the metrics (``validate.json``, ``validate.md``/``.csv``) and the overlay figures;
@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from . import scenario_arg, seconds
+from . import add_effects, scenario_arg, seconds, with_effects
 
 DURATION = 10.0  # s: the figure-eight of presets validated by default (issue 8)
 
@@ -51,6 +51,7 @@ def add(sub):
         help="compare all that ran, also past a condition of 1e4 or a joint acceleration of 1e3",
     )
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    add_effects(p)
     p.set_defaults(func=run)
 
 
@@ -70,7 +71,7 @@ def _scenarios(args):
             return None if args.all else args.duration
         return args.duration or DURATION
 
-    return [scenario_arg(n, duration(n)) for n in names]
+    return [with_effects(scenario_arg(n, duration(n)), args) for n in names]
 
 
 def _file_name(name: str) -> str:

@@ -142,6 +142,28 @@ def roll_figure(result):
     return finish(fig)
 
 
+def wind_figure(result):
+    """The wind at the UAV and its response (docs/wind.md): wind and aerodynamic force, roll (and the
+    position hold's set-point), translation, end-effector error."""
+    fig, (aw, af, ar, ax, ae) = panels(5, title(result, "Wind and the UAV's response"))
+    wind = [
+        (label, result[name]) for label, name in (("wind x", "wind_x"), ("wind y", "wind_y")) if name in result.columns
+    ]
+    series(aw, result.t, wind, "wind (m/s)", None)
+    forces = [
+        (label, result[name]) for label, name in (("F_x", "aero_fx"), ("F_y", "aero_fy")) if name in result.columns
+    ]
+    series(af, result.t, forces, "aerodynamic force (N)", None)
+    roll = [("φ", np.degrees(result["roll"]))]
+    if "roll_ref" in result.columns:
+        roll.append(("set-point φ_ref", np.degrees(result["roll_ref"]), {"ls": "--"}))
+    series(ar, result.t, roll, "roll (deg)", None)
+    moves = [("x − x₀", 1e3 * (result["x"] - result.q0[0])), ("y − y₀", 1e3 * (result["y"] - result.q0[1]))]
+    series(ax, result.t, moves, "UAV translation (mm)", None)
+    series(ae, result.t, [("EE error", 1e3 * result["ee_error"])], "EE error (mm)")
+    return finish(fig)
+
+
 def controls_figure(result):
     fig, (a1, a2) = panels(2, title(result, "UAV controls"))
     series(a1, result.t, [("U1 thrust", result["U1"])], "U1 (N)", None)
@@ -390,6 +412,8 @@ def figures(result) -> dict:
         out["moments.png"] = moments_figure
     if "reaction-wheel" in kinds:
         out["wheel.png"] = wheel_figure
+    if {"wind", "aero"} & set(result.scenario.effects):
+        out["wind.png"] = wind_figure
     return out
 
 

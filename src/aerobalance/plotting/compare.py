@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
 
-from . import decimated, decorate, finish, panels, save
+from . import decimated, decorate, finish, panels, save, series
 
 
 def roll_overlay(results, path=None):
@@ -28,5 +29,35 @@ def roll_overlay(results, path=None):
     if positive:
         log.set_ylim(min(positive) * 1e-3, max(positive) * 3)
     lin.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    fig = finish(fig)
+    return save(fig, path) if path is not None else fig
+
+
+def wind_overlay(results, path=None):
+    """Every run's response to the same wind (docs/wind.md): the wind (of the first run), then each
+    run's roll, x − x₀ and end-effector error. The axes are scaled to the runs that completed (a run
+    that diverged before its stop would flatten the others); the legend names where the others
+    ended. Returns the figure, or the path when ``path`` is given."""
+    fig, (aw, ar, ax, ae) = panels(4, "One wind, every balancer")
+    first = results[0]
+    series(aw, first.t, [("wind x", first["wind_x"]), ("wind y", first["wind_y"])], "wind (m/s)", None)
+    colours = plt.get_cmap("tab20").colors
+    lines = {ar: [], ax: [], ae: []}
+    for i, r in enumerate(results):
+        ended = "" if r.termination == "completed" else f" ({r.termination} at {r.t[-1]:.1f} s)"
+        style = {"color": colours[i % len(colours)], "ls": "-" if r.termination == "completed" else ":"}
+        for axis, values in ((ar, np.degrees(r["roll"])), (ax, 1e3 * (r["x"] - r.q0[0])), (ae, 1e3 * r["ee_error"])):
+            axis.plot(*decimated(r.t, values), label=r.scenario.name + ended, **style)
+            if r.termination == "completed":
+                lines[axis].append(values)
+    for axis, kept in lines.items():
+        if kept:
+            lo, hi = min(v.min() for v in kept), max(v.max() for v in kept)
+            margin = 0.1 * (hi - lo) or 1.0
+            axis.set_ylim(lo - margin, hi + margin)
+    decorate(ar, "roll φ (deg)", None)
+    decorate(ax, "x − x₀ (mm)", None)
+    decorate(ae, "EE error (mm)")
+    ar.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     fig = finish(fig)
     return save(fig, path) if path is not None else fig

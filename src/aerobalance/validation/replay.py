@@ -30,6 +30,11 @@ engine that shares none of our code (only the model, through :func:`~.mjcf.to_mj
   position with ``mj_applyFT``; the generalized force replaces (−U1 sin φ, U1 cos φ, U2).
 * **Payload** forces where the run has them: the ``payload_fx/fy`` columns (N), linearly
   interpolated in time, applied at MuJoCo's end-effector as ``qfrc_applied = Jᵀ F``.
+* **Wind** where the run has it (docs/wind.md): the run's own wind series, linearly interpolated in
+  time, and the aerodynamic force and moment computed at every stage from MuJoCo's own UAV velocity,
+  roll and thrust with the same formula (``aerobalance.stages.aerodynamics``), on the UAV's base
+  coordinates. A position hold, likewise from MuJoCo's own x, with its integral a third activation
+  (its anti-windup as ours) and the roll loop following its set-point.
 * **Start:** our q₀, the joint velocities of the spline at t = 0 and the base velocity that makes
   the momentum zero, as in our run (L₀ = 0).
 
@@ -120,15 +125,16 @@ class Replay:
 def replay_mjcf(model: Model, timestep: float, integrator: str, rotor_tau: float | None = None) -> str:
     """:func:`~.mjcf.to_mjcf` plus the two PID integrators as zero-gain integrator actuators.
 
-    ``act[0] = ∫(y − y₀) dt`` (on the base y slide) and ``act[1] = ∫φ dt`` (on the roll hinge):
-    their ``ctrl`` is the integrand, their force is 0. With ``rotor_tau`` (s), eight more
-    zero-gain actuators ``rotor_1…8`` whose activations ``act[2:]`` are the rotors' thrusts, a
-    first-order filter (``filterexact``) of their ``ctrl``, the allocated command.
+    ``act[0] = ∫(y − y₀) dt`` (on the base y slide), ``act[1] = ∫(φ − φ_ref) dt`` (on the roll hinge)
+    and ``act[2] = ∫(x − x₀) dt`` (the position hold's, on the x slide): their ``ctrl`` is the
+    integrand, their force is 0. With ``rotor_tau`` (s), eight more zero-gain actuators
+    ``rotor_1…8`` whose activations ``act[3:]`` are the rotors' thrusts, a first-order filter
+    (``filterexact``) of their ``ctrl``, the allocated command.
     """
     root = ET.fromstring(mjcf.to_mjcf(model, timestep, integrator))
     actuators = root.find("actuator")
-    _, y_name, roll_name = mjcf.base_joint_names(model)
-    for name, joint in (("integral_y", y_name), ("integral_roll", roll_name)):
+    x_name, y_name, roll_name = mjcf.base_joint_names(model)
+    for name, joint in (("integral_y", y_name), ("integral_roll", roll_name), ("integral_x", x_name)):
         ET.SubElement(
             actuators,
             "general",
@@ -157,33 +163,67 @@ def replay_mjcf(model: Model, timestep: float, integrator: str, rotor_tau: float
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
+# the wind's entries of _control_k's ``gains``, after the ten of the UAV and joint control
+AIR = 10  # drag_x, drag_y, c_H, cop_x, cop_y (zeros: no aerodynamics)
+HOLD = 15  # k_p, k_i, k_d, max_tilt, x₀, on (1.0) or off (0.0)
+N_GAINS = 21
+
+
 @jitted
-def _uav_command(qpos, qvel, act, gains, by, br):
-    """The UAV controller's (U1, U2) from MuJoCo's state (study §1.2.3; ``gains`` as in :func:`_control_k`)."""
+def _uav_command(qpos, qvel, act, gains, bx, by, br):
+    """The UAV controller's (U1, U2) from MuJoCo's state (study §1.2.3; ``gains`` as in
+    :func:`_control_k`), the roll loop following the position hold's set-point where it is on
+    (:func:`aerobalance.stages.outer_controller`); and that set-point and the hold's integrand."""
+    roll_ref = 0.0
+    integrand_x = 0.0
+    if gains[HOLD + 5] != 0.0:
+        ex = qpos[bx] - gains[HOLD + 4]
+        wanted = gains[HOLD] * ex + gains[HOLD + 1] * act[2] + gains[HOLD + 2] * qvel[bx]
+        limit = gains[HOLD + 3]
+        roll_ref = min(max(wanted, -limit), limit)
+        if not ((wanted > limit and ex > 0.0) or (wanted < -limit and ex < 0.0)):
+            integrand_x = ex
     u1 = gains[0] - gains[1] * (qpos[by] - gains[7]) - gains[2] * qvel[by] - gains[3] * act[0]
-    u2 = -gains[4] * qpos[br] - gains[5] * qvel[br] - gains[6] * act[1]
-    return u1, u2
+    u2 = -gains[4] * (qpos[br] - roll_ref) - gains[5] * qvel[br] - gains[6] * act[1]
+    return u1, u2, roll_ref, integrand_x
 
 
 @jitted
-def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, rotor_force, ctrl, Mbb, rhs, ab):
+def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, wind, idx, rotor_force, ctrl, Mbb, rhs, ab):
     """Generalized forces of one stage into ``ctrl`` (see the module docstring).
 
     ``ref[0|1|2, j]`` are the desired joint positions, velocities, accelerations at stage j;
-    ``gains`` = (M g, k_Py, k_Dy, k_Iy, k_Pφ, k_Dφ, k_Iφ, y₀, K_p, K_d); ``idx`` maps our
-    coordinates to MuJoCo's dofs; ``qfe`` is the payload's generalized force (MuJoCo order).
-    ``rotor_force`` = (1, F_x, F_y, M) replaces the UAV controller by the rotors' generalized
-    force on the base; (0, …): the controller.
+    ``gains`` = (M g, k_Py, k_Dy, k_Iy, k_Pφ, k_Dφ, k_Iφ, y₀, K_p, K_d, then the aerodynamic
+    factors from :data:`AIR` and the position hold from :data:`HOLD`); ``wind[j]`` the wind (m/s);
+    ``idx`` maps our coordinates to MuJoCo's dofs; ``qfe`` is the payload's generalized force
+    (MuJoCo order). ``rotor_force`` = (1, F_x, F_y, M) replaces the UAV controller by the rotors'
+    generalized force on the base; (0, …): the controller.
     """
     n = idx.shape[0]
     bx, by, br = idx[0], idx[1], idx[2]
     phi = qpos[br]
+    c, s = math.cos(phi), math.sin(phi)
+    u1, u2, roll_ref, integrand_x = _uav_command(qpos, qvel, act, gains, bx, by, br)
     if rotor_force[0] != 0.0:
         fb0, fb1, u2 = rotor_force[1], rotor_force[2], rotor_force[3]
+        u1 = -s * fb0 + c * fb1  # the rotors' thrust, along body y
     else:
-        u1, u2 = _uav_command(qpos, qvel, act, gains, by, br)
-        fb0 = -u1 * math.sin(phi)
-        fb1 = u1 * math.cos(phi)
+        fb0 = -u1 * s
+        fb1 = u1 * c
+    # the aerodynamic force and moment of aerobalance.stages.aerodynamics, from MuJoCo's state
+    air_x = wind[j, 0] - qvel[bx]
+    air_y = wind[j, 1] - qvel[by]
+    u = c * air_x + s * air_y
+    w = -s * air_x + c * air_y
+    fu = gains[AIR] * abs(u) * u + gains[AIR + 2] * u1 * u
+    fw = gains[AIR + 1] * abs(w) * w
+    fax = c * fu - s * fw
+    fay = s * fu + c * fw
+    rx = c * gains[AIR + 3] - s * gains[AIR + 4]
+    ry = s * gains[AIR + 3] + c * gains[AIR + 4]
+    fb0 += fax
+    fb1 += fay
+    u2 += rx * fay - ry * fax
     am = np.empty(n - 3)
     for i in range(3, n):
         d = idx[i]
@@ -214,7 +254,8 @@ def _control_k(M, bias, qpos, qvel, act, qfe, ref, j, gains, idx, rotor_force, c
             s += M[dr, idx[i]] * am[i - 3]
         ctrl[dr] = s
     ctrl[n] = qpos[by] - gains[7]
-    ctrl[n + 1] = phi
+    ctrl[n + 1] = phi - roll_ref
+    ctrl[n + 2] = integrand_x
 
 
 def rotor_lag(rotors) -> float:
@@ -309,7 +350,8 @@ def replay(
     cs = compile_scenario(scenario, result.q0)
     ctrl = scenario.controller
     wn = OMEGA_TRACK
-    gains = np.array(
+    gains = np.zeros(N_GAINS)
+    gains[:AIR] = np.array(
         [
             cs.par[K.P_FF_MASS] * model.gravity,
             ctrl.altitude.kp,
@@ -322,6 +364,16 @@ def replay(
             wn * wn,
             2.0 * wn,
         ]
+    )
+    if cs.ipar[K.I_AERO]:
+        gains[AIR : AIR + 5] = cs.par[[K.P_DRAG_X, K.P_DRAG_Y, K.P_ROTOR_DRAG, K.P_COP_X, K.P_COP_Y]]
+    if cs.ipar[K.I_POSITION_HOLD]:
+        gains[HOLD : HOLD + 4] = cs.par[[K.P_POS_KP, K.P_POS_KI, K.P_POS_KD, K.P_MAX_TILT]]
+        gains[HOLD + 4 : HOLD + 6] = result.q0[0], 1.0
+    # the run's wind at every stage time (zero without one)
+    series = cs.series[: len(result.t)]
+    wind = np.column_stack(
+        [np.interp(ts, result.t, series[:, K.SER.wind_x]), np.interp(ts, result.t, series[:, K.SER.wind_y])]
     )
 
     payload = None
@@ -341,7 +393,7 @@ def replay(
     Mo = M[np.ix_(idx, idx)]
     vel[:3] = -np.linalg.solve(Mo[:3, :3], Mo[:3, 3:] @ vel[3:])
     mjd.qvel[idx] = vel
-    mjd.act[:2] = (0.0, cs.par[K.P_IPHI0])
+    mjd.act[:3] = (0.0, cs.par[K.P_IPHI0], 0.0)
 
     views = (mjd.qfrc_bias, mjd.qpos, mjd.qvel, mjd.act)
     qfe = mjd.qfrc_applied
@@ -355,7 +407,7 @@ def replay(
         levers = scenario.rotors.levers()
         alloc = _allocation(levers)
         first = mjm.actuator("rotor_1").id
-        mjd.act[2:] = alloc @ np.array(_uav_command(mjd.qpos, mjd.qvel, mjd.act, gains, idx[1], idx[2]))
+        mjd.act[3:] = alloc @ np.array(_uav_command(mjd.qpos, mjd.qvel, mjd.act, gains, idx[0], idx[1], idx[2])[:2])
         rotors = (levers, alloc, first)
 
     def control(m, d):
@@ -368,11 +420,11 @@ def replay(
         if rotors is not None:
             levers, alloc, first = rotors
             d.ctrl[first : first + len(levers)] = alloc @ np.array(
-                _uav_command(d.qpos, d.qvel, d.act, gains, idx[1], idx[2])
+                _uav_command(d.qpos, d.qvel, d.act, gains, idx[0], idx[1], idx[2])[:2]
             )
-            _rotor_generalized_force(m, d, uav, levers, d.act[2:], qfrc_rotors)
+            _rotor_generalized_force(m, d, uav, levers, d.act[3:], qfrc_rotors)
             rotor_force[:] = (1.0, qfrc_rotors[idx[0]], qfrc_rotors[idx[1]], qfrc_rotors[idx[2]])
-        _control_k(M, *views, qfe, ref, j, gains, idx, rotor_force, *scratch)
+        _control_k(M, *views, qfe, ref, j, gains, wind, idx, rotor_force, *scratch)
 
     out = np.zeros((n_samples, mjm.nq))
     out[0] = mjd.qpos

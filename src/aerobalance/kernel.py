@@ -52,34 +52,44 @@ def run_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, tra
 @stage
 def steps(cm, d, out, plugins):
     """The step loop on the run's Data (which :func:`run_k` owns): (rows logged, cause, detail)."""
-    plugin_rows, plugin_after_solve, plugin_after_dynamics = plugins
     stages.start_run(d)
     n_steps = d.ipar[I_NSTEPS]
     cause = COMPLETED
     detail = -1
     logged = 0
     for k in range(n_steps + 1):
-        stages.kinematics(k, cm, d)
-        stages.external_forces(k, cm, d)
-        stages.task_rows(k, cm, d, plugin_rows)
-        cause = stages.solve(k, cm, d)
-        if cause != COMPLETED:
-            break
-        stages.actuate(k, cm, d)
-        stages.post_solve(k, cm, d, plugin_after_solve)
-        stages.measure(k, cm, d)
-        stages.outer_controller(k, cm, d)
-        stages.controller(k, cm, d)
-        stages.plant(k, cm, d)
-        stages.inverse_dynamics(k, cm, d, plugin_after_dynamics)
-        stages.ee_error(k, d)
-        stages.log(k, cm, d, out[k])
-        logged = k + 1
-        cause, detail = stages.stops(k, cm, d)
+        cause, detail, wrote = step(k, cm, d, out[k], plugins, k == n_steps)
+        logged += wrote
         if cause != COMPLETED or k == n_steps:
             break
-        stages.integrate(k, cm, d)
     return logged, cause, detail
+
+
+@stage
+def step(k, cm, d, row, plugins, last):
+    """One step from state k (the loop body, shared by :func:`steps` and the step-at-a-time
+    callers): the stages in order, row k logged, then — unless the run stops or ``last`` — the
+    state integrated to k + 1. Returns (cause, detail (joint index or −1), rows written: 0 or 1)."""
+    plugin_rows, plugin_after_solve, plugin_after_dynamics = plugins
+    stages.kinematics(k, cm, d)
+    stages.external_forces(k, cm, d)
+    stages.task_rows(k, cm, d, plugin_rows)
+    cause = stages.solve(k, cm, d)
+    if cause != COMPLETED:
+        return cause, -1, 0
+    stages.actuate(k, cm, d)
+    stages.post_solve(k, cm, d, plugin_after_solve)
+    stages.measure(k, cm, d)
+    stages.outer_controller(k, cm, d)
+    stages.controller(k, cm, d)
+    stages.plant(k, cm, d)
+    stages.inverse_dynamics(k, cm, d, plugin_after_dynamics)
+    stages.ee_error(k, d)
+    stages.log(k, cm, d, row)
+    cause, detail = stages.stops(k, cm, d)
+    if cause == COMPLETED and not last:
+        stages.integrate(k, cm, d)
+    return cause, detail, 1
 
 
 @jitted

@@ -78,6 +78,7 @@ nav:
       - Design optimisation: optimize.md
       - Robustness: robustness.md
       - Rotors and sensing: rotors-and-sensing.md
+  - Into the ecosystem: ecosystem.md
   - Extending: extending.md
   - Scenario files: scenario.md
   - Reliability: reliability.md

@@ -15,7 +15,7 @@ from ._version import __version__
 from .layout import ROTORS
 from .model import model_description
 from .timeseries import check_formats
-from .timeseries import read as load_timeseries  # noqa: F401  (the reader of what save writes)
+from .timeseries import read as load_timeseries  # the reader of what save writes
 from .timeseries import write as write_timeseries
 
 if TYPE_CHECKING:
@@ -77,6 +77,27 @@ class Result:
         stats = np.zeros((4, data.shape[1]))
         column_stats_k(data, stats)
         r.summary = r.compute_summary(_ColumnStats(index, stats, len(data)), dynamics)
+        return r
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Result:
+        """The run that :meth:`save` wrote to ``folder`` (its scenario, time series and summary);
+        the start ``q0`` is the logged row 0."""
+        from .outputs import RUN_MARKER
+        from .scenario import load as load_scenario
+
+        folder = Path(folder)
+        if not (folder / RUN_MARKER).is_file():
+            raise FileNotFoundError(f"{folder}: not a run folder (no {RUN_MARKER}; write one with aerobalance run)")
+        series = next((f for f in (folder / f"timeseries.{x}" for x in ("npz", "csv", "parquet")) if f.is_file()), None)
+        if series is None:
+            raise FileNotFoundError(f"{folder}: no timeseries.npz, .csv or .parquet")
+        summary = json.loads((folder / RUN_MARKER).read_text())
+        columns = load_timeseries(series)
+        r = cls(load_scenario(folder / "scenario.toml"), np.zeros(0), columns, summary["termination"])
+        r.q0 = r.q()[0]
+        r.detail = summary.get("termination_detail") or ""
+        r.summary = summary
         return r
 
     # --- access ---------------------------------------------------------------------------------

@@ -317,19 +317,23 @@ def _projection(ax, c_uav, u, point, colour, label):
     ax.plot(*foot, marker="v", color=colour, mec="k", ms=9, ls="none", label=label, zorder=8)
 
 
-def uam_figure(result):
-    """The UAM at the end of the run with the paths over the run; beside it, the UAV CoG path in mm."""
+def configuration(result, k: int) -> np.ndarray:
+    """The logged configuration (x, y, φ, q_m…) at row ``k`` of a run."""
+    names = ("x", "y", "roll", *result.model.joint_names)
+    return np.array([result[c][k] for c in names])
+
+
+def draw_uam(ax, result, k: int = -1):
+    """The UAM at log row ``k`` on ``ax`` (UAV, arm, balancer, CoG markers) with the EE and UAV
+    paths up to that row: the one drawing of ``uam.png`` (``k`` = last) and of every animation frame."""
     s, model = result.scenario, result.model
-    q = result.q()[-1]
+    k = k % len(result.t)
+    q = configuration(result, k)
+    so_far = slice(0, k + 1)
     theta, p, cg = kin.frames(model, q)
-    fig, axd = plt.subplot_mosaic(
-        [["uam", "legend"], ["uam", "path"]], figsize=(12.0, 7.5), width_ratios=(2.0, 1.0), height_ratios=(1.5, 1.0)
-    )
-    fig.suptitle(title(result, "The UAM at the end of the run"))
-    ax = axd["uam"]
-    ax.plot(result["ee_x_des"], result["ee_y_des"], color="0.6", lw=3, label="EE path, desired")
-    ax.plot(result["ee_x"], result["ee_y"], color="tab:red", lw=1, label="EE path, actual")
-    ax.plot(result["x"], result["y"], color="tab:green", lw=1.5, label="UAV CoG path (mm scale: right)")
+    ax.plot(result["ee_x_des"][so_far], result["ee_y_des"][so_far], color="0.6", lw=3, label="EE path, desired")
+    ax.plot(result["ee_x"][so_far], result["ee_y"][so_far], color="tab:red", lw=1, label="EE path, actual")
+    ax.plot(result["x"][so_far], result["y"][so_far], color="tab:green", lw=1.5, label="UAV CoG path (mm scale: right)")
     c_uav, u = _draw_uav(ax, q)
     arm = set(s.bodies.cog)
     for body in model.bodies:
@@ -358,6 +362,17 @@ def uam_figure(result):
             _projection(
                 ax, c_uav, u, cog, colour, f"{what} CoG → UAV axis: Δx {lever:+.1f} mm, m·Δx {mass * lever:+.1f} kg·mm"
             )
+    return q
+
+
+def uam_figure(result):
+    """The UAM at the end of the run with the paths over the run; beside it, the UAV CoG path in mm."""
+    fig, axd = plt.subplot_mosaic(
+        [["uam", "legend"], ["uam", "path"]], figsize=(12.0, 7.5), width_ratios=(2.0, 1.0), height_ratios=(1.5, 1.0)
+    )
+    fig.suptitle(title(result, "The UAM at the end of the run"))
+    ax = axd["uam"]
+    q = draw_uam(ax, result)
     ax.set_aspect("equal", adjustable="datalim")
     decorate(ax, "y (m)", "x (m)")
     axd["legend"].axis("off")

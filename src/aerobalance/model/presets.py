@@ -42,6 +42,18 @@ def _read(path) -> dict:
     return tomllib.loads(path.read_text())
 
 
+def part_names() -> list[str]:
+    """The names of the catalogue's parts (``uav``, ``arm-2r``, ``battery-fixed``, …), sorted."""
+    return sorted(p.name.removesuffix(".toml") for p in (CATALOGUE / "parts").iterdir() if p.name.endswith(".toml"))
+
+
+def part_table(name: str) -> dict:
+    """A catalogue part's model table (a copy: the caller may edit it)."""
+    if name not in part_names():
+        raise field_error("part", f"a catalogue part ({', '.join(part_names())})", name)
+    return copy.deepcopy(_read(CATALOGUE / "parts" / f"{name}.toml"))
+
+
 def model_table(name: str) -> dict:
     """The ``[model]`` table of a catalogue model: its parts merged in order, then its overrides
     (a copy: the caller may edit it)."""
@@ -50,7 +62,7 @@ def model_table(name: str) -> dict:
     spec = dict(_read(CATALOGUE / f"{name}.toml"))
     table = {"name": name}
     for part in spec.pop("parts"):
-        table = merged(table, _read(CATALOGUE / "parts" / f"{part}.toml"))
+        table = merged(table, part_table(part))
     return copy.deepcopy(merged(table, spec))
 
 

@@ -33,6 +33,8 @@ __all__ = [
     "column_stats_k",
     "rows_at_start_k",
     "run_k",
+    "start_k",
+    "step_k",
     "solve_stack_k",
 ]
 
@@ -74,6 +76,7 @@ def step(k, cm, d, row, plugins, last):
     stages.kinematics(k, cm, d)
     stages.external_forces(k, cm, d)
     stages.task_rows(k, cm, d, plugin_rows)
+    stages.commands(k, d)
     cause = stages.solve(k, cm, d)
     if cause != COMPLETED:
         return cause, -1, 0
@@ -90,6 +93,22 @@ def step(k, cm, d, row, plugins, last):
     if cause == COMPLETED and not last:
         stages.integrate(k, cm, d)
     return cause, detail, 1
+
+
+@jitted
+def start_k(cm, law_i, law_f, sets, ipar, par, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, qb0, qm0):
+    """A run's Data at its balanced start, for a caller that steps it one step at a time
+    (:func:`step_k`; the Gymnasium environment): what :func:`run_k` does before its loop."""
+    d = make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, series, law_i, law_f, qb0, qm0)
+    stages.start_run(d)
+    return d
+
+
+@jitted
+def step_k(cm, d, row, plugins, k):
+    """Step k of a run started by :func:`start_k`: :func:`step` itself, the last step at
+    ``ipar[I_NSTEPS]``; returns (cause, detail, rows written)."""
+    return step(k, cm, d, row, plugins, k == d.ipar[I_NSTEPS])
 
 
 @jitted

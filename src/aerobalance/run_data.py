@@ -104,6 +104,8 @@ class Data(NamedTuple):
     rotors: np.ndarray  # float64[3, ROTORS]: each rotor's thrust at t_k, its allocated command, its delivered mean (N)
     delay_line: np.ndarray  # float64[ipar[I_DELAY_ROWS], len(DELAYED)], the sensors' ring buffer
     actuator_speed: np.ndarray  # float64[MAX_ACTUATORS], each joint actuator's speed at the end of step k
+    # issue 23: the Gymnasium environment's action
+    command: np.ndarray  # float64[m], b of task row r set from outside where finite (NaN: as the laws wrote it)
 
 
 @no_wrapper
@@ -190,6 +192,7 @@ def make_data(cm, par, ipar, sets, winv, qlo, qhi, vlim, traj_pos, traj_vel, ser
         np.zeros((3, ROTORS)),
         np.zeros((max(ipar[I_DELAY_ROWS], 1), len(DELAYED))),
         np.zeros(MAX_ACTUATORS),
+        np.full(m, np.nan),
     )
 
 

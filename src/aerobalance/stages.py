@@ -4,7 +4,7 @@ Every stage is a compiled function of ``(k, cm, d, …)``: the step index, the c
 (immutable) and the run's :class:`~aerobalance.run_data.Data` (state and buffers). The loop
 (:func:`aerobalance.kernel.run_k`) calls them in this order:
 
-kinematics → external forces → task rows → solve → actuate → post-solve → measure → outer controller →
+kinematics → external forces → task rows → commands → solve → actuate → post-solve → measure → outer controller →
 controller → plant → inverse dynamics → log → stops → integrate.
 
 The stages marked *extension point* are where later physics plugs in without touching a law
@@ -178,6 +178,15 @@ def task_rows(k, cm, d, plugin_rows):
         for j in range(n):
             gx = d.Hms[0, j] / ms + d.cog[1] * d.X[2, j]
             d.q0[j] = -gain * d.cog[0] * gx
+
+
+@stage
+def commands(k, d):
+    """The rows commanded from outside (the Gymnasium environment's action, docs/ecosystem.md):
+    b of task row r becomes ``d.command[r]`` where that is finite; all NaN in a run, a no-op."""
+    for r in range(d.command.shape[0]):
+        if not math.isnan(d.command[r]):
+            d.b[r] = d.command[r]
 
 
 @stage

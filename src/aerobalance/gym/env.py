@@ -1,0 +1,197 @@
+"""``BalanceEnv``: the compiled loop one step at a time, the balancer's command as the action.
+
+Each :meth:`BalanceEnv.step` is one step of the loop, :func:`aerobalance.kernel.step_k` — the
+loop body :func:`aerobalance.kernel.run_k` runs, on a Data that :func:`aerobalance.kernel.start_k`
+started at the balanced start — so an episode whose actions are NaN ("the scenario's own law")
+logs the rows of the scenario's run bit for bit. The arm is the scenario's: its end-effector
+tracks the trajectory through the generalized Jacobian (study §2.2), as in every run.
+
+Action
+    One number per balancer joint that a law commands by its rate (static slider and pendulum,
+    dynamic slider, reaction wheel: the task row q̇_j = b): the joint rate q̇_j for the step, m/s
+    or rad/s, within ± its velocity limit (± 1 where the model gives none). NaN keeps the law's
+    own row. A scenario with no such law has nothing to command and is refused.
+Observation
+    float64[6 + 2n + 2]: UAV x − x₀, y − y₀ (m), roll (rad) at the start of the next step; UAV
+    vx, vy (m/s), roll rate (rad/s); joint positions (next step), joint rates; EE error
+    r_e − r_des (m); the rates and the EE error are those of the step just taken.
+Reward
+    −[(φ / 1°)² + (|r_e − r_des| / 1 cm)² + 0.01 Σ_j (q̇_j / q̇_j,max)²] per step, φ the roll and
+    q̇_j the commanded joints' rates: level, on the path, sparing the balancer.
+Termination
+    ``terminated`` when the loop stops the run (crash, singular task matrix, non-finite state,
+    and the joint-limit, velocity-limit, UAV-travel and EE-error stops the scenario switches on);
+    ``truncated`` at the end of the scenario's trajectory; ``info["cause"]`` names which.
+Randomisation
+    ``randomise={"mass": f}`` scales every body's mass (the UAV's too) by a factor drawn
+    uniformly from [1 − f, 1 + f] at each reset, from the reset's seed; the balanced start is
+    solved again for the new masses.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from .. import kernel as K
+from ..balancing import BUILTIN
+from ..jit import jitted, stage
+from ..kinematics import point_position
+from ..layout import COMPLETED, I_NSTEPS, P_DT
+from ..presets import preset, preset_names
+from ..scenario import Scenario, load
+from ..simulate import CompiledScenario, compile_scenario, log_shape, solve_start
+
+# law kinds whose task row is q̇_j = b for their joint (balancing/geometry.joint_rate_row)
+RATE_LAWS = ("static-slider", "static-pendulum", "dynamic-slider", "reaction-wheel")
+ROLL_SCALE = math.radians(1.0)  # rad
+EE_SCALE = 0.01  # m
+EFFORT_WEIGHT = 0.01
+
+
+@stage
+def _no_rows(k, cm, d, t, r):
+    pass
+
+
+@stage
+def _no_after(k, cm, d, t):
+    pass
+
+
+@jitted
+def builtin_step_k(cm, d, row, k):
+    """:func:`aerobalance.kernel.step_k` for a scenario without plug-in laws: its plug-in tables
+    are made here, since passed from Python a table of first-class functions costs ≈ 3 ms a call
+    to unbox (the step itself ≈ 1 µs)."""
+    plugins = ((_no_rows,), (_no_after,), (_no_after,))
+    return K.step(k, cm, d, row, plugins, k == d.ipar[I_NSTEPS])
+
+
+def as_scenario(scenario: Scenario | str | Path) -> Scenario:
+    """A :class:`Scenario` as given, a preset by name, or a scenario file."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if str(scenario) in preset_names():
+        return preset(str(scenario))
+    return load(scenario)
+
+
+def commanded_rows(scenario: Scenario) -> list[tuple[int, str]]:
+    """(task row, joint name) of each rate-commanded balancer joint, in law order."""
+    out, row = [], 2  # rows 0, 1: the EE
+    for law in scenario.laws:
+        if law.kind in RATE_LAWS:
+            out.append((row, law.joint))
+        row += type(law).n_rows
+    return out
+
+
+class BalanceEnv(gymnasium.Env):
+    """The UAM of a scenario, its balancer commanded by the agent (see the module's docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario, preset name or scenario file
+    duration : float, optional
+        Episode length, s (default: the scenario's run).
+    randomise : dict, optional
+        ``{"mass": f}``: masses scaled by U[1 − f, 1 + f] at each reset.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, scenario: Scenario | str | Path = "sliding-battery", duration=None, randomise=None):
+        base = as_scenario(scenario)
+        self.base = base.replace(duration=duration) if duration else base
+        self.randomise = dict(randomise or {})
+        unknown = set(self.randomise) - {"mass"}
+        if unknown:
+            raise ValueError(f"randomise: only 'mass' (a fraction in [0, 1)), got {sorted(unknown)}")
+        if not 0.0 <= self.randomise.get("mass", 0.0) < 1.0:
+            raise ValueError(f"randomise.mass: a fraction in [0, 1), got {self.randomise['mass']}")
+        self.commanded = commanded_rows(self.base)
+        if not self.commanded:
+            kinds = ", ".join(law.kind for law in self.base.laws) or "none"
+            raise ValueError(
+                f"scenario {self.base.name}: no balancer commanded by its rate ({', '.join(RATE_LAWS)}); "
+                f"its laws: {kinds}"
+            )
+        model = self.base.model
+        self.joints = np.array([model.joint_index(j) for _, j in self.commanded])
+        self.rows = np.array([r for r, _ in self.commanded])
+        limit = np.array([model.joint_body(j).joint.velocity_limit or 1.0 for _, j in self.commanded])
+        self.action_space = spaces.Box(-limit, limit, dtype=np.float64)
+        n = model.n_joints
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(6 + 2 * n + 2,), dtype=np.float64)
+        self._compiled: CompiledScenario | None = None  # the base scenario's, kept across resets
+        self.scenario = self.base
+
+    def _compile(self) -> CompiledScenario:
+        fraction = self.randomise.get("mass", 0.0)
+        if not fraction and self._compiled is not None:
+            return self._compiled
+        scenario = self.base
+        if fraction:
+            model = scenario.model
+            scale = self.np_random.uniform(1.0 - fraction, 1.0 + fraction, size=1 + len(model.bodies))
+            model = model.replace(base=dataclasses.replace(model.base, mass=model.base.mass * scale[0]))
+            for s, body in zip(scale[1:], scenario.model.bodies):
+                model = model.with_body(body.name, mass=body.mass * s)
+            scenario = scenario.replace(model=model, bodies=scenario.bodies)
+        cs = compile_scenario(scenario, solve_start(scenario))
+        if not fraction:
+            self._compiled = cs
+        self.scenario = scenario
+        return cs
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        cs = self.cs = self._compile()
+        self.data = K.start_k(*cs.kernel_args())
+        self.log = np.zeros(log_shape(cs))
+        self.k = 0
+        self.rows_logged = 0
+        self.done = False
+        self.n_steps = int(cs.ipar[I_NSTEPS])
+        self.builtin = all(type(law) in BUILTIN for law in self.scenario.laws)
+        model = self.scenario.model
+        point = model.point(self.scenario.ee_point)
+        q0 = np.concatenate([cs.qb0, cs.qm0])
+        ee_error = point_position(model, q0, point.body, point.position) - cs.traj_pos[0]
+        n = model.n_joints
+        obs = np.concatenate([cs.qb0 - [cs.qb0[0], cs.qb0[1], 0.0], np.zeros(3), cs.qm0, np.zeros(n), ee_error])
+        return obs, {"t": 0.0, "cause": "completed"}
+
+    def step(self, action):
+        if self.done:
+            raise RuntimeError("step after the episode ended: call reset()")
+        d, k, cs = self.data, self.k, self.cs
+        d.command[self.rows] = action
+        if self.builtin:
+            cause, _detail, wrote = builtin_step_k(cs.cm, d, self.log[k], k)
+        else:
+            cause, _detail, wrote = K.step_k(cs.cm, d, self.log[k], cs.plugins, k)
+        self.k = k + 1
+        self.rows_logged += wrote
+        terminated = cause != COMPLETED
+        truncated = not terminated and k == self.n_steps
+        self.done = terminated or truncated
+        ee_error = d.ee - d.traj_pos[k]
+        qb = d.qb
+        obs = np.concatenate([[qb[0] - cs.qb0[0], qb[1] - cs.qb0[1], qb[2]], d.vb, d.qm, d.qd, ee_error])
+        if not np.isfinite(obs).all():
+            obs = np.nan_to_num(obs, nan=0.0, posinf=1e300, neginf=-1e300)
+        effort = float(np.sum((d.qd[self.joints] / self.action_space.high) ** 2))
+        reward = -((qb[2] / ROLL_SCALE) ** 2 + float(ee_error @ ee_error) / EE_SCALE**2 + EFFORT_WEIGHT * effort)
+        info = {"t": k * float(cs.par[P_DT]), "cause": K.CAUSES[cause]}
+        return obs, float(reward) if math.isfinite(reward) else -1e300, terminated, truncated, info
+
+    def logged(self) -> np.ndarray:
+        """The log rows of the episode so far (the kernel's columns, :func:`aerobalance.simulate.log_shape`)."""
+        return self.log[: self.rows_logged]

@@ -74,3 +74,28 @@ def test_the_same_seed_gives_the_same_episode_and_another_seed_another():
 def test_a_scenario_without_a_commanded_balancer_is_refused():
     with pytest.raises(ValueError, match="no balancer commanded by its rate"):
         BalanceEnv("initial-2r")
+
+
+def test_the_vector_env_steps_each_copy_as_the_single_env_does():
+    from aerobalance.gym.env import BalanceVectorEnv
+
+    vec = BalanceVectorEnv(3, "sliding-battery", duration=0.1)
+    single = BalanceEnv("sliding-battery", duration=0.1)
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-0.3, 0.3, size=(101, 3, 1))
+    actions[:, 0] = np.nan  # copy 0 follows the study's law
+    obs, _ = vec.reset(seed=0)
+    batches = [obs]
+    for k in range(101):
+        obs, rewards, terminated, truncated, _ = vec.step(actions[k])
+        batches.append(obs)
+    assert truncated.all() and not terminated.any()
+    batches = np.array(batches)
+    for i in range(3):
+        observations, _, info = episode(single, lambda k, i=i: actions[k, i])
+        assert info["cause"] == "completed"
+        np.testing.assert_array_equal(batches[:, i], observations)
+    # the next step resets every copy (next-step autoreset): the start observation, reward 0
+    obs, rewards, terminated, truncated, _ = vec.step(actions[0])
+    np.testing.assert_array_equal(obs, np.tile(batches[0, 0], (3, 1)))
+    assert not rewards.any() and not (terminated | truncated).any()

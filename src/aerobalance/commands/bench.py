@@ -64,6 +64,12 @@ def add(sub):
         help="with --process: comma-separated targets (compile, run, run_figures, list, help, reproduce; default all)",
     )
     p.add_argument("--json", metavar="FILE", help="with --process: also write the figures as JSON")
+    p.add_argument(
+        "--gym",
+        type=int,
+        metavar="N",
+        help="instead: Gymnasium env steps per second, one env and N in one vectorised call (gym extra)",
+    )
     p.set_defaults(func=bench)
 
 
@@ -122,6 +128,21 @@ def bench_robustness(args) -> int:
     return 0
 
 
+def bench_gym(args) -> int:
+    try:
+        from ..gym.bench import single_steps_per_second, vector_steps_per_second
+    except ImportError:
+        raise ValueError("--gym: needs the optional extra: pip install 'aerobalance[gym]'") from None
+    scenario = (args.presets or ["sliding-battery"])[0]
+    single = single_steps_per_second(scenario)
+    vector = vector_steps_per_second(args.gym, scenario)
+    print(
+        f"{scenario}, Δt = 1 ms: one env {single:,.0f} steps/s (env.step from Python); "
+        f"{args.gym} envs in one compiled call {vector:,.0f} env steps/s"
+    )
+    return 0
+
+
 def bench(args) -> int:
     if args.repeat < 1:
         raise ValueError(f"--repeat: must be >= 1, got {args.repeat}")
@@ -131,6 +152,8 @@ def bench(args) -> int:
         return bench_robustness(args)
     if args.sweep:
         return bench_sweep(args)
+    if args.gym:
+        return bench_gym(args)
     import time
 
     from ..bench import mujoco_us_per_step, time_scenario

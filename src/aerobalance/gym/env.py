@@ -42,7 +42,7 @@ from .. import kernel as K
 from ..balancing import BUILTIN
 from ..jit import jitted, stage
 from ..kinematics import point_position
-from ..layout import COMPLETED, I_NSTEPS, P_DT
+from ..layout import COMPLETED, I_NSTEPS, P_DT, S
 from ..presets import preset, preset_names
 from ..scenario import Scenario, load
 from ..simulate import CompiledScenario, compile_scenario, log_shape, solve_start
@@ -64,13 +64,61 @@ def _no_after(k, cm, d, t):
     pass
 
 
+@stage
+def env_step(cm, d, row, k, plugins, rows, action, joints, limits, obs):
+    """One environment step on Data ``d``: ``action`` into the commanded task ``rows``, step k of
+    the loop (:func:`aerobalance.kernel.step`), the observation into ``obs``; returns (cause,
+    rows logged: 0 or 1, reward). The one step of :class:`BalanceEnv` and :class:`BalanceVectorEnv`."""
+    for c in range(rows.shape[0]):
+        d.command[rows[c]] = action[c]
+    cause, _, wrote = K.step(k, cm, d, row, plugins, k == d.ipar[I_NSTEPS])
+    n = cm.n_joints
+    obs[0] = d.qb[0] - d.s[S.x0]
+    obs[1] = d.qb[1] - d.s[S.y0]
+    obs[2] = d.qb[2]
+    for i in range(3):
+        obs[3 + i] = d.vb[i]
+    for j in range(n):
+        obs[6 + j] = d.qm[j]
+        obs[6 + n + j] = d.qd[j]
+    ex = d.ee[0] - d.traj_pos[k, 0]
+    ey = d.ee[1] - d.traj_pos[k, 1]
+    obs[6 + 2 * n] = ex
+    obs[7 + 2 * n] = ey
+    effort = 0.0
+    for c in range(joints.shape[0]):
+        effort += (d.qd[joints[c]] / limits[c]) ** 2
+    reward = -((d.qb[2] / ROLL_SCALE) ** 2 + (ex * ex + ey * ey) / EE_SCALE**2 + EFFORT_WEIGHT * effort)
+    return cause, wrote, reward
+
+
 @jitted
-def builtin_step_k(cm, d, row, k):
-    """:func:`aerobalance.kernel.step_k` for a scenario without plug-in laws: its plug-in tables
-    are made here, since passed from Python a table of first-class functions costs ≈ 3 ms a call
-    to unbox (the step itself ≈ 1 µs)."""
+def builtin_step_k(cm, d, row, k, rows, action, joints, limits, obs):
+    """:func:`env_step` for a scenario without plug-in laws: its plug-in tables are made here,
+    since passed from Python a table of compiled functions costs ≈ 3 ms a call to unbox (the
+    step itself ≈ 1 µs)."""
+    return env_step(cm, d, row, k, ((_no_rows,), (_no_after,), (_no_after,)), rows, action, joints, limits, obs)
+
+
+@jitted
+def plugin_step_k(cm, d, row, k, plugins, rows, action, joints, limits, obs):
+    """:func:`env_step` for a scenario with plug-in laws (their tables passed in)."""
+    return env_step(cm, d, row, k, plugins, rows, action, joints, limits, obs)
+
+
+@jitted
+def vector_step_k(cm, datas, rows_out, ks, active, rows, actions, joints, limits, obs, rewards, causes):
+    """:func:`env_step` for each environment i of ``datas`` with ``active[i]``, at its own step
+    ``ks[i]`` (then advanced), in one call: ``obs[i]``, ``rewards[i]``, ``causes[i]``."""
     plugins = ((_no_rows,), (_no_after,), (_no_after,))
-    return K.step(k, cm, d, row, plugins, k == d.ipar[I_NSTEPS])
+    for i in range(len(datas)):
+        if active[i]:
+            cause, _, reward = env_step(
+                cm, datas[i], rows_out[i], ks[i], plugins, rows, actions[i], joints, limits, obs[i]
+            )
+            causes[i] = cause
+            rewards[i] = reward
+            ks[i] += 1
 
 
 def as_scenario(scenario: Scenario | str | Path) -> Scenario:
@@ -90,6 +138,21 @@ def commanded_rows(scenario: Scenario) -> list[tuple[int, str]]:
             out.append((row, law.joint))
         row += type(law).n_rows
     return out
+
+
+def start_observation(scenario: Scenario, cs: CompiledScenario) -> np.ndarray:
+    """The observation at the balanced start: at rest, the EE on its path's start."""
+    model = scenario.model
+    point = model.point(scenario.ee_point)
+    q0 = np.concatenate([cs.qb0, cs.qm0])
+    ee_error = point_position(model, q0, point.body, point.position) - cs.traj_pos[0]
+    n = model.n_joints
+    return np.concatenate([[0.0, 0.0, cs.qb0[2]], np.zeros(3), cs.qm0, np.zeros(n), ee_error])
+
+
+def finite(x):
+    """A diverged run's NaN or ±inf as the observation space's float64 extremes (the checker's rule)."""
+    return np.nan_to_num(x, nan=0.0, posinf=np.finfo(float).max, neginf=-np.finfo(float).max)
 
 
 class BalanceEnv(gymnasium.Env):
@@ -160,38 +223,98 @@ class BalanceEnv(gymnasium.Env):
         self.done = False
         self.n_steps = int(cs.ipar[I_NSTEPS])
         self.builtin = all(type(law) in BUILTIN for law in self.scenario.laws)
-        model = self.scenario.model
-        point = model.point(self.scenario.ee_point)
-        q0 = np.concatenate([cs.qb0, cs.qm0])
-        ee_error = point_position(model, q0, point.body, point.position) - cs.traj_pos[0]
-        n = model.n_joints
-        obs = np.concatenate([cs.qb0 - [cs.qb0[0], cs.qb0[1], 0.0], np.zeros(3), cs.qm0, np.zeros(n), ee_error])
-        return obs, {"t": 0.0, "cause": "completed"}
+        return start_observation(self.scenario, cs), {"t": 0.0, "cause": "completed"}
 
     def step(self, action):
         if self.done:
             raise RuntimeError("step after the episode ended: call reset()")
         d, k, cs = self.data, self.k, self.cs
-        d.command[self.rows] = action
+        action = np.asarray(action, np.float64).reshape(self.rows.shape)
+        obs = np.empty(self.observation_space.shape)
+        common = (self.rows, action, self.joints, self.action_space.high, obs)
         if self.builtin:
-            cause, _detail, wrote = builtin_step_k(cs.cm, d, self.log[k], k)
+            cause, wrote, reward = builtin_step_k(cs.cm, d, self.log[k], k, *common)
         else:
-            cause, _detail, wrote = K.step_k(cs.cm, d, self.log[k], cs.plugins, k)
+            cause, wrote, reward = plugin_step_k(cs.cm, d, self.log[k], k, cs.plugins, *common)
         self.k = k + 1
         self.rows_logged += wrote
         terminated = cause != COMPLETED
         truncated = not terminated and k == self.n_steps
         self.done = terminated or truncated
-        ee_error = d.ee - d.traj_pos[k]
-        qb = d.qb
-        obs = np.concatenate([[qb[0] - cs.qb0[0], qb[1] - cs.qb0[1], qb[2]], d.vb, d.qm, d.qd, ee_error])
-        if not np.isfinite(obs).all():
-            obs = np.nan_to_num(obs, nan=0.0, posinf=1e300, neginf=-1e300)
-        effort = float(np.sum((d.qd[self.joints] / self.action_space.high) ** 2))
-        reward = -((qb[2] / ROLL_SCALE) ** 2 + float(ee_error @ ee_error) / EE_SCALE**2 + EFFORT_WEIGHT * effort)
-        info = {"t": k * float(cs.par[P_DT]), "cause": K.CAUSES[cause]}
-        return obs, float(reward) if math.isfinite(reward) else -1e300, terminated, truncated, info
+        return (
+            finite(obs),
+            float(finite(reward)),
+            terminated,
+            truncated,
+            {"t": k * float(cs.par[P_DT]), "cause": K.CAUSES[cause]},
+        )
 
     def logged(self) -> np.ndarray:
         """The log rows of the episode so far (the kernel's columns, :func:`aerobalance.simulate.log_shape`)."""
         return self.log[: self.rows_logged]
+
+
+class BalanceVectorEnv(gymnasium.vector.VectorEnv):
+    """``num_envs`` copies of :class:`BalanceEnv`'s scenario stepped in one compiled call
+    (:func:`vector_step_k`), each exactly as the single environment would step it.
+
+    Every copy starts from the same balanced start (no randomisation: one compiled model serves
+    them all); built-in laws only. An episode that ends is reset at the next :meth:`step`
+    (Gymnasium's next-step autoreset): that step returns its start observation, reward 0.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": gymnasium.vector.AutoresetMode.NEXT_STEP}
+
+    def __init__(self, num_envs: int, scenario: Scenario | str | Path = "sliding-battery", duration=None):
+        from numba.typed import List
+
+        self._List = List
+        self.single = BalanceEnv(scenario, duration)
+        if not all(type(law) in BUILTIN for law in self.single.base.laws):
+            raise ValueError("BalanceVectorEnv: built-in laws only (a plug-in law's tables cannot be shared)")
+        self.num_envs = num_envs
+        self.single_action_space = self.single.action_space
+        self.single_observation_space = self.single.observation_space
+        self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, num_envs)
+        self.observation_space = gymnasium.vector.utils.batch_space(self.single_observation_space, num_envs)
+        self.cs = self.single._compile()
+        self.n_steps = int(self.cs.ipar[I_NSTEPS])
+        self.start_obs = start_observation(self.single.base, self.cs)
+        self.rows_out = np.zeros((num_envs, log_shape(self.cs)[1]))  # each copy's latest log row
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.datas = self._List([K.start_k(*self.cs.kernel_args()) for _ in range(self.num_envs)])
+        self.ks = np.zeros(self.num_envs, np.int64)
+        self.ended = np.zeros(self.num_envs, bool)
+        return np.tile(self.start_obs, (self.num_envs, 1)), {}
+
+    def step(self, actions):
+        actions = np.asarray(actions, np.float64).reshape(self.num_envs, -1)
+        restart = np.flatnonzero(self.ended)
+        for i in restart:
+            self.datas[i] = K.start_k(*self.cs.kernel_args())
+        self.ks[restart] = 0
+        steps = self.ks.copy()
+        obs = np.tile(self.start_obs, (self.num_envs, 1))
+        rewards = np.zeros(self.num_envs)
+        causes = np.zeros(self.num_envs, np.int64)
+        s = self.single
+        vector_step_k(
+            self.cs.cm,
+            self.datas,
+            self.rows_out,
+            self.ks,
+            ~self.ended,
+            s.rows,
+            actions,
+            s.joints,
+            s.action_space.high,
+            obs,
+            rewards,
+            causes,
+        )
+        terminated = ~self.ended & (causes != COMPLETED)
+        truncated = ~self.ended & ~terminated & (steps == self.n_steps)
+        self.ended = terminated | truncated
+        return finite(obs), finite(rewards), terminated, truncated, {}

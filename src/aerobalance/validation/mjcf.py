@@ -31,6 +31,7 @@ import mujoco
 import numpy as np
 
 from ..model.core import Model
+from ..plotting import BOX, ROTOR, UAV_HALF_SPAN, WHEEL_RADIUS  # the drawing's sizes: MuJoCo's view looks like uam.png
 
 MIN_VALUE = 1e-9
 """kg and kg·m²: floor on a moving body's mass and inertia. MuJoCo rejects moving bodies whose
@@ -39,6 +40,7 @@ mass or inertia is below mjMINVAL (massless reaction wheel, point-mass pendulum 
 
 INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
 _VISUAL_RADIUS = 0.008  # m, radius of the link capsules (visual only)
+UAV_RGBA, BALANCER_RGBA = "0.25 0.25 0.25 1", "1 0.5 0.05 0.6"
 
 
 def base_joint_names(model: Model) -> tuple[str, str, str]:
@@ -98,6 +100,38 @@ def _segment(parent: ET.Element, end) -> None:
         ET.SubElement(
             parent, "geom", type="capsule", size=repr(_VISUAL_RADIUS), fromto=_num(0.0, 0.0, 0.0, end[0], end[1], 0.0)
         )
+
+
+def _uav_geoms(uav: ET.Element) -> None:
+    """The UAV as drawn: its frame along body x, a rotor mast and disc at each end."""
+    ET.SubElement(uav, "geom", type="box", size=_num(UAV_HALF_SPAN, 0.012, 0.05), rgba=UAV_RGBA)
+    for end in (-UAV_HALF_SPAN, UAV_HALF_SPAN):
+        ET.SubElement(uav, "geom", type="capsule", size="0.006", fromto=_num(end, 0, 0, end, ROTOR, 0), rgba=UAV_RGBA)
+        ET.SubElement(
+            uav,
+            "geom",
+            type="cylinder",
+            size=_num(ROTOR, 0.004),
+            pos=_num(end, ROTOR, 0),
+            quat=_num(math.sqrt(0.5), -math.sqrt(0.5), 0, 0),
+            rgba="0.25 0.25 0.25 0.6",
+        )
+
+
+def _balancer_geoms(elem: ET.Element, body) -> None:
+    """A battery (slider or fixed mass) as its box about the CoG, a reaction wheel as a disc with a spoke."""
+    if body.joint.type != "revolute" and body.mass > 0:
+        ET.SubElement(
+            elem,
+            "geom",
+            type="box",
+            size=_num(BOX[0] / 2, BOX[1] / 2, 0.04),
+            pos=_num(body.com[0], body.com[1], 0),
+            rgba=BALANCER_RGBA,
+        )
+    elif body.joint.type == "revolute" and body.mass == 0 and body.inertia > 0:
+        ET.SubElement(elem, "geom", type="cylinder", size=_num(WHEEL_RADIUS, 0.01), rgba=BALANCER_RGBA)
+        ET.SubElement(elem, "geom", type="capsule", size="0.004", fromto=_num(0, 0, 0.012, WHEEL_RADIUS, 0, 0.012))
 
 
 def _decorate(elem: ET.Element, model: Model, name: str, mass: float, com) -> None:
@@ -161,7 +195,7 @@ def to_mjcf(model: Model, timestep: float = 5e-4, integrator: str = "RK4") -> st
     ET.SubElement(uav, "joint", name=names[1], type="slide", axis="0 1 0")
     ET.SubElement(uav, "joint", name=names[2], type="hinge", axis="0 0 1")
     _inertial(uav, model.base.mass, model.base.inertia, (0.0, 0.0))
-    ET.SubElement(uav, "geom", type="box", size="0.25 0.015 0.05")
+    _uav_geoms(uav)
     _decorate(uav, model, model.base.name, model.base.mass, (0.0, 0.0))
 
     elems = {model.base.name: uav}
@@ -176,6 +210,7 @@ def to_mjcf(model: Model, timestep: float = 5e-4, integrator: str = "RK4") -> st
             ET.SubElement(elem, "joint", name=j.name, type="slide", axis="1 0 0")
         _inertial(elem, b.mass, b.inertia, b.com)
         _decorate(elem, model, b.name, model.body(b.name).mass, b.com)
+        _balancer_geoms(elem, model.body(b.name))
         elems[b.name] = elem
 
     actuators = ET.SubElement(root, "actuator")

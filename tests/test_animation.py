@@ -58,6 +58,8 @@ def test_first_and_last_frames_show_the_logged_configuration(run_dir):
         np.testing.assert_allclose(marker(scene.ax, "end-effector"), [result["ee_x"][k], result["ee_y"][k]], atol=1e-12)
         np.testing.assert_allclose(marker(scene.ax, "UAV CoG"), [result["x"][k], result["y"][k]], atol=0)
         assert f"t = {result.t[k]:.3f} s" in [text.get_text() for text in scene.ax.texts]
+        # the legend's numbers (the CoG levers) are this frame's
+        assert [t.get_text() for t in scene.legend.get_texts()] == scene.ax.get_legend_handles_labels()[1]
     assert rows[-1] == len(result.t) - 1
 
 

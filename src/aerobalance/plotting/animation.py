@@ -98,15 +98,21 @@ class UamAnimation:
         decorate(self.roll, "roll φ (deg)", "t (s)")
         (self.roll_line,) = self.roll.plot([], [], color=UAV_COLOUR)
         self.fig.suptitle(title(result, "The UAM in motion"))
+        self.legend = None
         self.draw(0)
         legend.axis("off")
-        legend.legend(*self.ax.get_legend_handles_labels(), loc="upper left", fontsize="x-small", frameon=False)
+        self.legend = legend.legend(
+            *self.ax.get_legend_handles_labels(), loc="upper left", fontsize="x-small", frameon=False
+        )
 
     def draw(self, frame: int):
         """Frame ``frame``: the UAM at its log row, the dial and the time stamp."""
         k = int(self.rows[frame])
         self.ax.cla()
         draw_uam(self.ax, self.result, k)
+        if self.legend is not None:  # the labels that carry this frame's numbers (the CoG levers)
+            for text, label in zip(self.legend.get_texts(), self.ax.get_legend_handles_labels()[1]):
+                text.set_text(label)
         self.ax.set_xlim(*self.xlim)
         self.ax.set_ylim(*self.ylim)
         self.ax.set_aspect("equal", adjustable="box")

@@ -99,3 +99,16 @@ def test_the_vector_env_steps_each_copy_as_the_single_env_does():
     obs, rewards, terminated, truncated, _ = vec.step(actions[0])
     np.testing.assert_array_equal(obs, np.tile(batches[0, 0], (3, 1)))
     assert not rewards.any() and not (terminated | truncated).any()
+
+
+def test_the_vector_env_gives_the_same_numbers_in_one_thread_or_two():
+    from aerobalance.gym.env import BalanceVectorEnv
+
+    actions = np.random.default_rng(2).uniform(-0.3, 0.3, size=(20, 300, 1))
+    out = []
+    for threads in (1, 2):
+        vec = BalanceVectorEnv(300, "sliding-battery", duration=0.05, threads=threads)
+        vec.reset(seed=0)
+        out.append(np.array([vec.step(a)[0] for a in actions]))
+        vec.close()
+    np.testing.assert_array_equal(out[0], out[1])

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from pathlib import Path
 
 import gymnasium
@@ -107,11 +108,11 @@ def plugin_step_k(cm, d, row, k, plugins, rows, action, joints, limits, obs):
 
 
 @jitted
-def vector_step_k(cm, datas, rows_out, ks, active, rows, actions, joints, limits, obs, rewards, causes):
-    """:func:`env_step` for each environment i of ``datas`` with ``active[i]``, at its own step
-    ``ks[i]`` (then advanced), in one call: ``obs[i]``, ``rewards[i]``, ``causes[i]``."""
+def vector_step_k(cm, datas, lo, hi, rows_out, ks, active, rows, actions, joints, limits, obs, rewards, causes):
+    """:func:`env_step` for each environment i in [lo, hi) of ``datas`` with ``active[i]``, at its
+    own step ``ks[i]`` (then advanced), in one call: ``obs[i]``, ``rewards[i]``, ``causes[i]``."""
     plugins = ((_no_rows,), (_no_after,), (_no_after,))
-    for i in range(len(datas)):
+    for i in range(lo, hi):
         if active[i]:
             cause, _, reward = env_step(
                 cm, datas[i], rows_out[i], ks[i], plugins, rows, actions[i], joints, limits, obs[i]
@@ -261,11 +262,16 @@ class BalanceVectorEnv(gymnasium.vector.VectorEnv):
     Every copy starts from the same balanced start (no randomisation: one compiled model serves
     them all); built-in laws only. An episode that ends is reset at the next :meth:`step`
     (Gymnasium's next-step autoreset): that step returns its start observation, reward 0.
+    ``threads`` (default: one per core, one per 128 copies at most) step contiguous blocks of
+    copies at once; the compiled loop releases the GIL, and each copy's numbers do not depend on
+    the blocks.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": gymnasium.vector.AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, scenario: Scenario | str | Path = "sliding-battery", duration=None):
+    def __init__(self, num_envs: int, scenario: Scenario | str | Path = "sliding-battery", duration=None, threads=None):
+        from concurrent.futures import ThreadPoolExecutor
+
         from numba.typed import List
 
         self._List = List
@@ -281,6 +287,16 @@ class BalanceVectorEnv(gymnasium.vector.VectorEnv):
         self.n_steps = int(self.cs.ipar[I_NSTEPS])
         self.start_obs = start_observation(self.single.base, self.cs)
         self.rows_out = np.zeros((num_envs, log_shape(self.cs)[1]))  # each copy's latest log row
+        threads = threads or max(1, min(len(os.sched_getaffinity(0)), num_envs // 128))
+        edges = np.linspace(0, num_envs, threads + 1).astype(int)
+        self.blocks = list(zip(edges[:-1].tolist(), edges[1:].tolist()))
+        self.pool = ThreadPoolExecutor(threads) if threads > 1 else None
+
+    def close(self, **kwargs):
+        if self.pool is not None:
+            self.pool.shutdown()
+            self.pool = None
+        super().close(**kwargs)
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -300,20 +316,16 @@ class BalanceVectorEnv(gymnasium.vector.VectorEnv):
         rewards = np.zeros(self.num_envs)
         causes = np.zeros(self.num_envs, np.int64)
         s = self.single
-        vector_step_k(
-            self.cs.cm,
-            self.datas,
-            self.rows_out,
-            self.ks,
-            ~self.ended,
-            s.rows,
-            actions,
-            s.joints,
-            s.action_space.high,
-            obs,
-            rewards,
-            causes,
-        )
+        active = ~self.ended
+        arrays = (self.rows_out, self.ks, active, s.rows, actions, s.joints, s.action_space.high, obs, rewards, causes)
+
+        def block(edges):
+            vector_step_k(self.cs.cm, self.datas, *edges, *arrays)
+
+        if self.pool is None:
+            block(self.blocks[0])
+        else:
+            list(self.pool.map(block, self.blocks))
         terminated = ~self.ended & (causes != COMPLETED)
         truncated = ~self.ended & ~terminated & (steps == self.n_steps)
         self.ended = terminated | truncated

@@ -79,6 +79,7 @@ nav:
       - Robustness: robustness.md
       - Rotors and sensing: rotors-and-sensing.md
       - Wind and position hold: wind.md
+  - Into the ecosystem: ecosystem.md
   - Extending: extending.md
   - Scenario files: scenario.md
   - Reliability: reliability.md

@@ -49,6 +49,7 @@ def test_a_shared_body_gets_the_same_draw_in_every_configuration():
         v = uncertain_values(preset("sliding-battery").to_dict(), seed)
         assert abs(v["model.bodies.battery.mass"] / base["bodies"]["battery"]["mass"] - 1) <= MASS_SPREAD
         assert abs(v["model.bodies.link2.com[0]"] - base["bodies"]["link2"]["com"][0]) <= COM_SPREAD
+        assert "model.bodies.link2.com[1]" not in v  # off its axis a pendulum's bob is refused
         assert abs(v["model.bodies.link2.joint.origin[0]"] / base["bodies"]["link2"]["joint"]["origin"][0] - 1) <= (
             LENGTH_SPREAD
         )

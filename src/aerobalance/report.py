@@ -41,6 +41,7 @@ CHAPTERS = (
     ("Chapter 4 — redundant arms", ("initial-3r", "initial-3r-dls", "sliding-battery-3r", "arm-on-slider-3r")),
 )
 PERIODS = (19.0, 10.0)
+CH23_AND_4 = tuple(name for _, names in CHAPTERS for name in names)  # every configuration of chapters 2–4
 
 
 def roll_cell(deg: float) -> str | float:
@@ -316,6 +317,73 @@ def claims_section(runs: StudyRuns) -> tuple[Section, dict]:
     )
 
 
+BEYOND_WINDS = ("still", "light", "moderate")  # the robustness conditions of the report
+BEYOND_SEEDS = 20  # seeds per random condition in the report (the command's default is 100)
+
+
+def beyond_section(out: Path, configs, seeds: int, progress) -> Section:
+    """Going beyond the study (its §6): actuator sizing of every configuration and the
+    robustness of each in still air and Dryden turbulence with model uncertainty."""
+    from .plotting.robustness import ranking_figure, roll_boxes
+    from .robustness import Condition, ranking, run_study
+    from .sizing import size, worst_case
+
+    progress("sizing")
+    sized = worst_case(size(list(configs), "both"))
+    sizing = Table(
+        ["configuration", "joint", "stroke (m, rad)", "peak force/torque", "RMS", "peak speed", "peak power (W)"],
+        [
+            [
+                r["configuration"],
+                r["joint"],
+                r["stroke"],
+                r["peak_effort"],
+                r["rms_effort"],
+                r["peak_speed"],
+                r["peak_power"],
+            ]
+            for r in sized
+        ],
+    )
+    progress("robustness")
+    groups = run_study(
+        list(configs),
+        [Condition(w, position_hold=True) for w in BEYOND_WINDS],
+        seeds,
+        out / "robustness",
+        uncertainty=True,
+        progress=False,
+    )
+    ranked = ranking(groups)
+    boxes, order = out / "figures" / "robustness_roll.png", out / "figures" / "ranking.png"
+    roll_boxes(groups, boxes)
+    ranking_figure(ranked, order)
+    table = Table(
+        ["condition", "rank", "configuration", "median max |roll| (°)", "95 % interval", "rank interval", "completed"],
+        [
+            [
+                r["condition"],
+                r["rank"],
+                r["configuration"],
+                r["roll_median_deg"],
+                f"{r['median_ci_low']:.3g} … {r['median_ci_high']:.3g}",
+                f"{r['rank_ci_low']}–{r['rank_ci_high']}",
+                f"{100 * r['completed_share']:.0f} %",
+            ]
+            for r in ranked
+        ],
+    )
+    return Section(
+        "Beyond the study — actuator sizing and robustness (§6)",
+        "Per joint, the largest demand over both figure-eights and the picking path (aerobalance size); then "
+        f"every configuration with position hold in still air and in light and moderate Dryden turbulence, {seeds} "
+        "seeds each with masses ±10 %, centres of mass ±5 mm along their links and link lengths ±2 % drawn per seed "
+        "(aerobalance robustness), ranked by median max |roll| with bootstrap intervals.",
+        [sizing, table],
+        [(_rel(boxes, out), "max |roll| over the seeds"), (_rel(order, out), "the ranking with its intervals")],
+    )
+
+
 def assumptions_section() -> Section:
     return Section(
         "Assumptions",
@@ -472,7 +540,7 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
     from .presets import preset_names
 
     validated = ["initial-2r", "sliding-battery", "reaction-wheel", "arm-on-slider"] if quick else preset_names()
-    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 2 + 4 + len(PICK_CONFIGS) + len(validated)
+    total = sum(len(names) for _, names in CHAPTERS) * len(periods) + 2 + 4 + len(PICK_CONFIGS) + len(validated) + 2
     bar = tqdm(total=total, disable=not show_progress, unit="run", desc="reproduce")
 
     def progress(label):
@@ -487,6 +555,12 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
         workspace_section(runs, out, directions, progress),
         pick_section(runs, out, progress),
         validation_section(out, validated, progress),
+        beyond_section(
+            out,
+            ["initial-2r", "sliding-battery", "reaction-wheel", "arm-on-slider"] if quick else CH23_AND_4,
+            3 if quick else BEYOND_SEEDS,
+            progress,
+        ),
     ]
     bar.close()
     intro = Section(
@@ -511,6 +585,7 @@ def reproduce(out_dir, quick: bool = False, show_progress: bool = True) -> dict:
         chapters[2],
         studies[2],
         studies[3],
+        studies[4],
         assumptions_section(),
     ]
     title = (

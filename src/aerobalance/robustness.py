@@ -4,8 +4,8 @@
 A *condition* is an overlay of scenario tables (still air; Dryden turbulence of a given
 intensity, seeded; optionally position hold and the realistic rotor/sensor profile) and a
 *seed* draws its random inputs: the turbulence and, with ``uncertainty``, the model's
-parameters (every mass ±10 % uniform, every centre of mass shifted by up to ±5 mm per axis, every
-link length ±2 %). The draws depend on the seed and the body's name only, so configurations that
+parameters (every mass ±10 % uniform, every centre of mass shifted by up to ±5 mm along its
+body's axis, every link length ±2 %). The draws depend on the seed and the body's name only, so configurations that
 share a body (the UAV, the arm's links) share its draws: the comparison is on common random
 numbers. Each (configuration, condition) is one zip sweep (:func:`aerobalance.sweep.run_sweep`),
 so the study runs on local processes or Ray and resumes after an interruption; its statistics
@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,11 +28,12 @@ from .sweep.spec import Parameter, SweepSpec
 
 WIND_CONDITIONS = ("still", "light", "moderate", "severe")
 MASS_SPREAD = 0.10  # relative, uniform (the issue's ±10 %)
-COM_SPREAD = 0.005  # m per axis, uniform
+COM_SPREAD = 0.005  # m along the body's x axis, uniform (off the axis a pendulum's law refuses its bob)
 LENGTH_SPREAD = 0.02  # relative, uniform
 METRICS = ("max_abs_roll_deg", "ee_rms_error", "ee_max_error", "max_abs_dx", "max_abs_dy", "termination")
 # summary keys the rotor and actuator effects report, collected where the base scenario has them
 OPTIONAL_METRICS = ("rotor_saturated_time", "actuator_violations")
+EE_ERROR_STOP = 0.01  # m, as the picking presets' (docs/payload.md)
 BOOTSTRAP = 2000
 CI = 0.95
 
@@ -54,8 +56,10 @@ class Condition:
         return self.wind != "still" or self.realistic
 
     def overlay(self) -> dict:
-        """The scenario tables this condition adds (docs/wind.md, docs/rotors-and-sensing.md)."""
-        d: dict = {}
+        """The scenario tables this condition adds (docs/wind.md, docs/rotors-and-sensing.md), and
+        an end-effector error stop of :data:`EE_ERROR_STOP`: a run whose end-effector leaves its
+        path by that much has failed its task (wind can carry the UAV beyond the arm's reach)."""
+        d: dict = {"stops": {"ee_error": EE_ERROR_STOP}}
         if self.wind != "still":
             d["wind"] = {"model": "dryden", "intensity": self.wind, "seed": 0}
         if self.position_hold:
@@ -79,9 +83,7 @@ def uncertain_values(base_dict: dict, seed: int) -> dict:
     for name, body in model["bodies"].items():
         if body["mass"] > 0:
             values[f"model.bodies.{name}.mass"] = body["mass"] * (1 + MASS_SPREAD * _unit(seed, name, "mass"))
-            for axis in (0, 1):
-                shift = COM_SPREAD * _unit(seed, name, "com", str(axis))
-                values[f"model.bodies.{name}.com[{axis}]"] = body["com"][axis] + shift
+            values[f"model.bodies.{name}.com[0]"] = body["com"][0] + COM_SPREAD * _unit(seed, name, "com")
         if body["parent"] != model["base"]["name"]:  # a link's length is its joint's distance from the parent joint
             scale = 1 + LENGTH_SPREAD * _unit(seed, body["parent"], "length")
             for axis in (0, 1):
@@ -217,8 +219,9 @@ def ranking(groups: list[GroupRuns], seed: int = 0) -> list[dict]:
                 [r for r, term in zip(t["max_abs_roll_deg"], t["termination"]) if term == "completed"], float
             )
             shares.append(len(rolls) / max(1, len(t["termination"])))
-            if len(rolls) == 0:
-                rolls = np.array([np.inf])
+            if len(rolls) == 0:  # nothing completed: no median, ranked last
+                samples.append((np.inf, np.full(BOOTSTRAP, np.inf)))
+                continue
             picks = rng.integers(0, len(rolls), (BOOTSTRAP, len(rolls)))
             samples.append((np.median(rolls), np.median(rolls[picks], axis=1)))
         # a group with incomplete runs ranks after every complete one, in every resample too
@@ -227,14 +230,15 @@ def ranking(groups: list[GroupRuns], seed: int = 0) -> list[dict]:
         ranks = boot.argsort(axis=0, kind="stable").argsort(axis=0, kind="stable") + 1
         order = sorted(range(len(members)), key=lambda i: (shares[i] < 1.0, samples[i][0]))
         for place, i in enumerate(order, 1):
+            finite = np.isfinite(samples[i][1]).all()
             rows.append(
                 {
                     "condition": condition,
                     "rank": place,
                     "configuration": members[i].config,
                     "roll_median_deg": float(samples[i][0]),
-                    "median_ci_low": float(np.percentile(samples[i][1], lo_q)),
-                    "median_ci_high": float(np.percentile(samples[i][1], hi_q)),
+                    "median_ci_low": float(np.percentile(samples[i][1], lo_q)) if finite else math.nan,
+                    "median_ci_high": float(np.percentile(samples[i][1], hi_q)) if finite else math.nan,
                     "rank_ci_low": int(np.percentile(ranks[i], lo_q, method="lower")),
                     "rank_ci_high": int(np.percentile(ranks[i], hi_q, method="higher")),
                     "completed_share": shares[i],

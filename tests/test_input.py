@@ -357,7 +357,9 @@ def test_sigkill_leaves_no_file_that_looks_complete(tmp_path):
     assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
     assert not out.exists()
     assert list(tmp_path.glob(".o.partial-*"))  # the staged folder, hidden; the next run removes it
-    assert cli.main(["run", "initial-2r", "--duration", "0.1", "--out", str(out), "--no-plots"]) == 0
+    # a 0.1 s figure-eight spins the joints past their 2 rad/s: accepted, this test is about the folder
+    argv = ["run", "initial-2r", "--duration", "0.1", "--out", str(out), "--no-plots", "--allow-violations"]
+    assert cli.main(argv) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]
 
 

@@ -46,7 +46,9 @@ def test_listing_and_help_import_nothing_heavy(argv):
 
 
 def _run_no_plots(tmp_path) -> list[str]:
-    heavy = _heavy_imports("run", "initial-2r", "--duration", "1", "--no-plots", "--out", str(tmp_path))
+    # a 1 s figure-eight spins the joints past their limits: accepted, this test is about imports
+    argv = ("run", "initial-2r", "--duration", "1", "--no-plots", "--allow-violations", "--out", str(tmp_path))
+    heavy = _heavy_imports(*argv)
     assert (tmp_path / "timeseries.csv").is_file()
     return heavy
 

@@ -6,6 +6,7 @@ The bar is 0.1.0: every preset, loaded from its file, is the scenario 0.1.0 wrot
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 import tomllib
@@ -32,8 +33,11 @@ def _fixture(name: str, duration: float) -> Path:
 
 @pytest.mark.parametrize("name", preset_names())
 def test_every_preset_is_the_scenario_0_1_0_wrote(name):
+    # but the limits a preset accepts (stops.accept_violations, issue 16): they decide the exit code only
     for duration in (19.0, 10.0) if not name.startswith("pick/") else (19.0,):
-        assert ab.preset(name, duration=duration) == ab.load(_fixture(name, duration))
+        scenario = ab.preset(name, duration=duration)
+        scenario = scenario.replace(stops=dataclasses.replace(scenario.stops, accept_violations=()))
+        assert scenario == ab.load(_fixture(name, duration))
 
 
 def test_the_index_lists_every_preset_file_once():

@@ -143,6 +143,9 @@ class Result:
                 over_range.append(j)
         s["joints_over_speed_limit"] = over_speed
         s["joints_over_position_limit"] = over_range
+        s["violations"] = self._violations(stats)
+        completed = self.termination == "completed"
+        s["status"] = "completed-with-violations" if completed and s["violations"] else self.termination
         if stats.max("saturated") > 0:  # a 0/1 flag per step: its sum of squares counts them
             s["saturated_steps"] = int(stats.sumsq("saturated"))
         for law in self.scenario.laws:
@@ -192,14 +195,64 @@ class Result:
             "first_violation_time": float(self.t[1 + over[0]]) if len(over) else None,
         }
 
+    def _violations(self, stats: _ColumnStats) -> list[dict[str, Any]]:
+        """Every limit the run left while no stop watched it (docs/scenario.md, limit violations):
+        a joint's ``position_limits`` (unless ``stops.joint_limits``), its ``velocity_limit``
+        (unless ``stops.velocity_limits``) and a reaction wheel's ``speed_limit``.
+
+        Found from the column statistics; only a limit that was left costs a look at its column
+        (for the time it was first left).
+        """
+        stops = self.scenario.stops
+        bounds: list[tuple[str, str, float, float]] = []  # (joint, limit, low, high), of value or |speed|
+        for j in self.model.joint_names:
+            joint = self.model.joint_body(j).joint
+            if joint.position_limits and not stops.joint_limits:
+                bounds.append((j, "position", *joint.position_limits))
+            if joint.velocity_limit and not stops.velocity_limits:
+                bounds.append((j, "velocity", -joint.velocity_limit, joint.velocity_limit))
+        for law in self.scenario.laws:
+            if law.kind == "reaction-wheel":
+                wheel = cast("ReactionWheel", law)
+                bounds.append((wheel.joint, "wheel_speed", -wheel.speed_limit, wheel.speed_limit))
+        out = []
+        for joint, limit, low, high in bounds:
+            column = joint if limit == "position" else f"{joint}_vel"
+            excess = max(low - stats.min(column), stats.max(column) - high)
+            if not excess > 0:
+                continue
+            values = self[column]
+            first = int(np.argmax((values < low) | (values > high)))
+            name = f"{joint}.{limit}"
+            out.append(
+                {
+                    "limit": name,
+                    "bounds": [low, high],
+                    "excess": excess,
+                    "first_time": float(self.t[first]),
+                    "accepted": name in stops.accept_violations,
+                }
+            )
+        return out
+
+    @property
+    def unaccepted_violations(self) -> list[str]:
+        """The limits the run left that its scenario's ``stops.accept_violations`` does not accept."""
+        return [v["limit"] for v in self.summary["violations"] if not v["accepted"]]
+
     def line(self) -> str:
         """A one-line summary for the terminal."""
         s = self.summary
         speeds = ", ".join(f"{j} {v:.2f}" for j, v in s["max_joint_speed"].items())
         detail = f" ({s['termination_detail']})" if s["termination_detail"] else ""
+        left = "; ".join(
+            f"{v['limit']} by {v['excess']:.3g} from t={v['first_time']:.3f} s{' (accepted)' if v['accepted'] else ''}"
+            for v in s["violations"]
+        )
+        violations = f" [limits left: {left}]" if left else ""
         return (
-            f"{s['scenario']}: {s['termination']}{detail}"
-            f" at t={s['simulated_time']:.3f} s | max|roll| {s['max_abs_roll_deg']:.4g} deg"
+            f"{s['scenario']}: {s['status']}{detail}"
+            f" at t={s['simulated_time']:.3f} s{violations} | max|roll| {s['max_abs_roll_deg']:.4g} deg"
             f" | max|dx| {s['max_abs_dx'] * 1e3:.3g} mm | max|dy| {s['max_abs_dy'] * 1e3:.3g} mm"
             f" | ee err max {s['ee_max_error'] * 1e3:.3g} mm | max speed {speeds}"
         )

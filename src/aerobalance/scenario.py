@@ -108,6 +108,10 @@ class Stops:
     uav_translation : m of horizontal UAV travel that stops the run (workspace scans: 0.02).
     ee_error : m of end-effector tracking error that stops the run.
     crash_roll : rad of roll that counts as a crash (69°: far past any balanced flight).
+    accept_violations : the limits a run may leave and still count as a success, each
+        ``"<joint>.<limit>"`` with limit ``position``, ``velocity`` or ``wheel_speed``
+        (docs/design.md, "Limit violations"); a violation not listed makes ``aerobalance run``
+        exit 1.
     """
 
     crash_drop: float = 0.5
@@ -117,6 +121,12 @@ class Stops:
     uav_translation: float | None = None
     ee_error: float | None = None
     crash_roll: float = 1.2
+    accept_violations: tuple[str, ...] = ()
+
+
+# the limits a run can leave with its stops off: a joint's position_limits and velocity_limit and a
+# reaction wheel's speed_limit (Result.violations)
+LIMIT_KINDS = ("position", "velocity", "wheel_speed")
 
 
 @dataclass(frozen=True)
@@ -194,6 +204,15 @@ class Scenario:
         for i, j in enumerate(joints):
             if j not in self.model.joint_names or j in joints[:i]:
                 raise field_error("actuators", f"distinct joints of the model {list(self.model.joint_names)}", j)
+        for i, accepted in enumerate(self.stops.accept_violations):
+            joint, _, kind = accepted.rpartition(".")
+            if joint not in self.model.joint_names or kind not in LIMIT_KINDS:
+                raise field_error(
+                    f"stops.accept_violations[{i}]",
+                    f"'<joint>.<limit>' with joint in {list(self.model.joint_names)} and limit one of "
+                    f"{', '.join(LIMIT_KINDS)}",
+                    accepted,
+                )
         sets = SetTable(self.model, self.bodies)
         for law in self.laws:
             law.validate(self.model, sets)
@@ -244,7 +263,9 @@ class Scenario:
         }
         d["solver"] = {**dataclasses.asdict(self.solver), "weights": list(self.solver.weights)}
         d["start"] = {"ee": list(self.start.ee), "guess": dict(self.start.guess), "fixed": dict(self.start.fixed)}
-        d["stops"] = {k: v for k, v in dataclasses.asdict(self.stops).items() if v is not None}
+        # an empty list is left out, so a scenario without accepted violations hashes as before
+        stops = dataclasses.asdict(self.stops)
+        d["stops"] = {k: list(v) if isinstance(v, tuple) else v for k, v in stops.items() if v not in (None, ())}
         d["bodies"] = {k: list(v) for k, v in dataclasses.asdict(self.bodies).items()}
         if self.payload is not None:
             d["payload"] = dataclasses.asdict(self.payload)

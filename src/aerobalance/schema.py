@@ -274,6 +274,11 @@ SCENARIO: dict = {
         "uav_translation": _pos("m", 1e3, "horizontal UAV travel that stops the run (absent: off)"),
         "ee_error": _pos("m", 1e3, "end-effector tracking error that stops the run (absent: off)"),
         "crash_roll": _pos("rad", 100.0, "|roll| that counts as a crash"),
+        "accept_violations": Field(
+            "names",
+            doc="limits the run may leave and still succeed: '<joint>.position', '<joint>.velocity' or "
+            "'<joint>.wheel_speed' (docs/design.md, limit violations)",
+        ),
     },
     "bodies": {
         "cog": Field("names", doc="bodies whose CoG the static laws balance (default: the arm chain)"),

@@ -19,6 +19,12 @@ def add(sub):
     p.add_argument("--duration", type=seconds(), default=None, help="figure-eight period / run length, s")
     p.add_argument("--format", default="csv", help="comma-separated: csv (default), npz, parquet, mat")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p.add_argument(
+        "--allow-violations",
+        action="store_true",
+        help="exit 0 when the run completes having left a joint's position, velocity or a wheel's speed "
+        "limit (default: exit 1 unless the scenario's stops.accept_violations lists each)",
+    )
     add_force(p)
     add_effects(p)
     p.set_defaults(func=run)
@@ -41,7 +47,9 @@ def run(args) -> int:
             result.plot(partial)
     print(result.line())
     print(f"wrote {out}/")
-    return 0 if result.termination == "completed" else 1
+    if result.termination != "completed":
+        return 1
+    return 0 if args.allow_violations or not result.unaccepted_violations else 1
 
 
 def list_presets(args) -> int:

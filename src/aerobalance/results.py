@@ -206,11 +206,11 @@ class Result:
         stops = self.scenario.stops
         bounds: list[tuple[str, str, float, float]] = []  # (joint, limit, low, high), of value or |speed|
         for j in self.model.joint_names:
-            joint = self.model.joint_body(j).joint
-            if joint.position_limits and not stops.joint_limits:
-                bounds.append((j, "position", *joint.position_limits))
-            if joint.velocity_limit and not stops.velocity_limits:
-                bounds.append((j, "velocity", -joint.velocity_limit, joint.velocity_limit))
+            spec = self.model.joint_body(j).joint
+            if spec.position_limits and not stops.joint_limits:
+                bounds.append((j, "position", *spec.position_limits))
+            if spec.velocity_limit and not stops.velocity_limits:
+                bounds.append((j, "velocity", -spec.velocity_limit, spec.velocity_limit))
         for law in self.scenario.laws:
             if law.kind == "reaction-wheel":
                 wheel = cast("ReactionWheel", law)

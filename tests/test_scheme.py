@@ -45,8 +45,21 @@ def test_schemes_agree_to_first_order(name):
 
     g1, g2 = gap(1e-3), gap(5e-4)
     print(f"{name}: relative roll gap {g1:.3g} at 1 ms, {g2:.3g} at 0.5 ms")
-    assert g1 < 0.1  # the dynamic battery's tiny residual roll is itself O(Δt) (docs/design.md, small residuals)
+    # the dynamic battery's tiny residual roll is itself mostly Euler's O(Δt) lag of T (docs/design.md,
+    # small residuals), which the symplectic scheme's extrapolated T removes: there the gap is the roll
+    assert g1 < (1.0 if name == "dynamic-sliding-battery" else 0.1)
     assert g1 / g2 > 1.6
+
+
+def test_dynamic_battery_hold_decays_when_symplectic_and_grows_under_euler():
+    # Euler's one-step lag of T pumps the battery's undamped mode at a rate ∝ Δt (the 600 s hold
+    # crashes at 331 s); the symplectic scheme extrapolates T to the step and the mode decays
+    def late_roll(scheme, start):
+        r = ab.simulate(ab.preset("dynamic-sliding-battery", duration=19).replace(duration=start + 50, scheme=scheme))
+        return np.abs(r["roll"][r.t >= start]).max()
+
+    assert late_roll("euler", 150.0) > 5 * late_roll("euler", 50.0)  # measured 86×
+    assert late_roll("symplectic", 150.0) < late_roll("symplectic", 50.0)  # measured 0.71×
 
 
 def test_unknown_scheme_is_a_one_line_error():

@@ -10,7 +10,14 @@ from ..kinematics import set_cog_k
 from ..layout import P_DT
 from ..model.core import field_error
 from .base import BalancingLaw, slots
-from .geometry import REACTING, joint_rate_row, slider_geometry, slider_target, store_reaction_moment
+from .geometry import (
+    REACTING,
+    joint_rate_row,
+    reaction_to_cancel,
+    slider_geometry,
+    slider_target,
+    store_reaction_moment,
+)
 
 
 class Params(NamedTuple):
@@ -38,7 +45,7 @@ def rows(k, cm, d, t, r):
     j = d.law_i[t, P.joint]
     mc, rs = d.law_f[t, P.mass], d.law_f[t, P.r_s]
     xs = (d.qm[j] + d.law_f[t, P.x0] - rs * sphi / cphi) * cphi
-    qdd_s = d.law_f[t, P.sign] * (mc * g * xs - d.law_state[t, 0]) / (mc * rs)
+    qdd_s = d.law_f[t, P.sign] * (mc * g * xs - reaction_to_cancel(k, d, t)) / (mc * rs)
     joint_rate_row(d, r, j, d.qd_prev[j] + d.par[P_DT] * qdd_s)
 
 

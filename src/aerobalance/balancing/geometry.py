@@ -11,6 +11,7 @@ import numpy as np
 from .. import kinematics as kin
 from ..dynamics import set_reaction_k
 from ..jit import stage
+from ..layout import I_SYMPLECTIC
 from ..model.core import field_error
 from .base import slots
 
@@ -63,9 +64,26 @@ class Reacting(NamedTuple):
 REACTING = slots(Reacting)
 
 
+# law_state slots of a law that reads the reaction moment: T_{k−1} and T_{k−2}
+LAST_T, EARLIER_T = 0, 1
+
+
 @stage
 def store_reaction_moment(k, cm, d, t):
     """After the inverse dynamics: T_k, the moment of the law's ``torque_set`` on the UAV, into
-    ``law_state[t, 0]``, for the law's row at k + 1 (study §3.1, §3.3)."""
+    ``law_state[t, 0]``, for the law's row at k + 1 (study §3.1, §3.3); T_{k−1} moves to slot 1."""
     set_reaction_k(d.wrench, d.sets[d.law_i[t, REACTING.torque_set]], d.react)
-    d.law_state[t, 0] = d.react[2]
+    d.law_state[t, EARLIER_T] = d.law_state[t, LAST_T]
+    d.law_state[t, LAST_T] = d.react[2]
+
+
+@stage
+def reaction_to_cancel(k, d, t):
+    """The reaction moment a dynamic law cancels in its row at step k (docs/equations.md,
+    "Time-stepping scheme"): the study's T_{k−1} (Euler), or under the symplectic scheme T_{k−1}
+    extrapolated to k, 2 T_{k−1} − T_{k−2} (from k = 2). The lag of one step feeds the law's motion
+    back into T a step late, which pumps the dynamic battery's undamped mode at a rate ∝ Δt (its
+    600 s hold crashes at 331 s); the extrapolated T leaves an O(Δt²) lag and the mode decays."""
+    if d.ipar[I_SYMPLECTIC] != 0 and k >= 2:
+        return 2.0 * d.law_state[t, LAST_T] - d.law_state[t, EARLIER_T]
+    return d.law_state[t, LAST_T]

@@ -9,7 +9,7 @@ from ..jit import stage
 from ..layout import P_DT
 from ..model.core import field_error
 from .base import BalancingLaw, slots
-from .geometry import REACTING, gravity_moment, joint_rate_row, store_reaction_moment
+from .geometry import REACTING, gravity_moment, joint_rate_row, reaction_to_cancel, store_reaction_moment
 
 
 class Params(NamedTuple):
@@ -26,7 +26,7 @@ assert (P.joint, P.torque_set) == (REACTING.joint, REACTING.torque_set)
 def rows(k, cm, d, t, r):
     """q̇_RW,k = q̇_RW,k−1 + Δt T_{k−1}/I_RW (study eq. 3.1.3): its reaction cancels T."""
     j = d.law_i[t, P.joint]
-    joint_rate_row(d, r, j, d.qd_prev[j] + d.par[P_DT] * d.law_state[t, 0] / d.law_f[t, P.inertia])
+    joint_rate_row(d, r, j, d.qd_prev[j] + d.par[P_DT] * reaction_to_cancel(k, d, t) / d.law_f[t, P.inertia])
 
 
 @dataclass(frozen=True)

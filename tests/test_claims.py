@@ -22,7 +22,17 @@ from study_runs import preset_run, shared_study_runs, study_runs
 import aerobalance as ab
 from aerobalance import kinematics as kin
 from aerobalance.balancing import CounterweightArm
-from aerobalance.claims import BY_ID, CLAIMS, NOT_REPRODUCED, PERIODS, REPRODUCED, STATUSES, Outcome, StudyRuns
+from aerobalance.claims import (
+    BY_ID,
+    CLAIMS,
+    NOT_REPRODUCED,
+    PERIODS,
+    REPRODUCED,
+    STATUSES,
+    Outcome,
+    StudyRuns,
+    scheme_disagreements,
+)
 from aerobalance.scenario import Start
 
 GUESS_2R = ab.preset("initial-2r").start.guess  # the 2R presets' elbow-up start
@@ -34,9 +44,17 @@ def runs() -> StudyRuns:
     return shared_study_runs()
 
 
+EXPECTED_EULER = EXPECTED.pop("euler")
+
+
 def test_the_expected_file_lists_every_claim_once_with_a_known_status():
     assert list(EXPECTED) == [c.id for c in CLAIMS] == [f"R{i}" for i in range(1, 32)]
-    assert set(EXPECTED.values()) <= set(STATUSES)
+    assert set(EXPECTED.values()) | set(EXPECTED_EULER.values()) <= set(STATUSES)
+
+
+def test_the_euler_scheme_disagrees_exactly_where_the_expected_file_says(runs):
+    disagreements = {claim.id: euler.status for claim, _, euler in scheme_disagreements(runs, "euler")}
+    assert disagreements == EXPECTED_EULER
 
 
 @pytest.mark.parametrize("claim", CLAIMS, ids=[c.id for c in CLAIMS])

@@ -33,9 +33,10 @@ def _fixture(name: str, duration: float) -> Path:
 
 @pytest.mark.parametrize("name", preset_names())
 def test_every_preset_is_the_scenario_0_1_0_wrote(name):
-    # but the limits a preset accepts (stops.accept_violations, issue 16): they decide the exit code only
+    # but two changes of issue 16: the default scheme (0.1.0's was euler; the fixtures name it) and
+    # the limits a preset accepts (stops.accept_violations: they decide the exit code only)
     for duration in (19.0, 10.0) if not name.startswith("pick/") else (19.0,):
-        scenario = ab.preset(name, duration=duration)
+        scenario = ab.preset(name, duration=duration, scheme="euler")
         scenario = scenario.replace(stops=dataclasses.replace(scenario.stops, accept_violations=()))
         assert scenario == ab.load(_fixture(name, duration))
 

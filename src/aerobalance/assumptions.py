@@ -23,6 +23,7 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
         "picking path",
         "approach (+0.06, −0.04) m in 0–8.5 s, grasp, slow retreat until lift-off, then faster, at rest at 20 s",
     ),
+    ("time-stepping scheme", "symplectic Euler; the study's explicit Euler is scheme = 'euler'"),
     ("singularity", "condition number of the task matrix above 1e6 ends a run"),
     ("crash", "0.5 m of altitude lost, or a roll beyond 1.2 rad, ends a run"),
     # issue 19: the rotors and the sensors (docs/rotors-and-sensing.md)

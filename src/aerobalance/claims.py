@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from itertools import pairwise
 from typing import Any
 
@@ -27,11 +28,12 @@ PERIODS = (19.0, 10.0)  # the study's two figure-eight periods, s
 ROUND_OFF_DEG = 1e-10
 
 
-def _simulate_summary(name: str, period: float | None) -> dict:
+def _simulate_summary(name: str, period: float | None, scheme: str | None = None) -> dict:
     from .presets import preset
     from .simulate import simulate
 
-    return simulate(preset(name) if period is None else preset(name, duration=period)).summary
+    changes = {"scheme": scheme} if scheme else {}
+    return simulate(preset(name, **changes) if period is None else preset(name, duration=period, **changes)).summary
 
 
 @dataclass
@@ -47,6 +49,19 @@ class StudyRuns:
     summaries: dict = field(default_factory=dict)
     extra: dict = field(default_factory=dict)
     runner: Callable[[str, float | None], dict] = _simulate_summary
+    scheme: str | None = None  # every run and study under this time-stepping scheme (None: the default)
+
+    def __post_init__(self) -> None:
+        if self.scheme and self.runner is _simulate_summary:
+            self.runner = partial(_simulate_summary, scheme=self.scheme)
+
+    def under(self, scheme: str) -> StudyRuns:
+        """The same runs and studies under another scheme (built once, kept in ``extra``): the claims
+        evaluated on both say where the schemes disagree (:func:`scheme_disagreements`)."""
+        other = self.extra.setdefault("schemes", {})
+        if scheme not in other:
+            other[scheme] = StudyRuns(scheme=scheme)
+        return other[scheme]
 
     def summary(self, name: str, period: float | None = 19.0) -> dict:
         key = (name, period)
@@ -66,13 +81,14 @@ class StudyRuns:
         if "rs" not in self.extra:
             from .studies import rs_study
 
-            self.extra["rs"] = rs_study(duration=19.0)
+            self.extra["rs"] = rs_study(duration=19.0, scheme=self.scheme)
         if "workspace" not in self.extra:
             from .presets import preset
             from .workspace import scan
 
+            changes = {"scheme": self.scheme} if self.scheme else {}
             self.extra["workspace"] = {
-                (name, speed): scan(preset(name), directions=directions, speed=speed, progress=False)
+                (name, speed): scan(preset(name, **changes), directions=directions, speed=speed, progress=False)
                 for name in ("arm-on-slider", "dynamic-sliding-battery")
                 for speed in ("slow", "fast")
             }
@@ -708,6 +724,13 @@ BY_ID = {claim.id: claim for claim in CLAIMS}
 def evaluate_all(runs: StudyRuns) -> dict[str, Outcome]:
     """Every claim's outcome on ``runs``, by id, in the study's order."""
     return {claim.id: claim.evaluate(runs) for claim in CLAIMS}
+
+
+def scheme_disagreements(runs: StudyRuns, scheme: str = "euler") -> list[tuple[Claim, Outcome, Outcome]]:
+    """(claim, outcome on ``runs``, outcome under ``scheme``) of every claim whose status the two
+    schemes give differently (the claims are evaluated under the default scheme; docs/claims.md)."""
+    default, other = evaluate_all(runs), evaluate_all(runs.under(scheme).run_studies())
+    return [(c, default[c.id], other[c.id]) for c in CLAIMS if default[c.id].status != other[c.id].status]
 
 
 def counts(outcomes: dict[str, Outcome]) -> dict[str, int]:

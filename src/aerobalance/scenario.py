@@ -60,6 +60,10 @@ SOLVERS = schema.SCENARIO["solver"]["method"].choices
 # 'symplectic': the position-dependent gravity moments taken at q_{k+1}, so undamped modes
 # (the arm on the slider's 3.4 Hz one) neither grow nor decay (docs/design.md: small residuals, docs/equations.md)
 SCHEMES = schema.SCENARIO["scheme"].choices
+# the default since issue 16 (0.1.0's was 'euler'): it keeps every preset whose 600 s hold is bounded
+# at all bounded, where Euler grows two of them without bound (docs/design.md, time stepping). A file
+# without `scheme` runs it; every file a run writes names its scheme, so it reruns to the same bits
+DEFAULT_SCHEME = "symplectic"
 
 
 @dataclass(frozen=True)
@@ -164,7 +168,7 @@ class Scenario:
     payload: Payload | None = None
     dt: float = 1e-3
     duration: float | None = None
-    scheme: str = "euler"
+    scheme: str = DEFAULT_SCHEME
     tracking_gain: float = 0.0
     ee_point: str = "ee"
     description: str = ""
@@ -358,7 +362,7 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
         bodies=dataclass_from_dict(BodySets, d.get("bodies", {}), "bodies"),
         payload=dataclass_from_dict(Payload, d["payload"], "payload") if "payload" in d else None,
         dt=d.get("dt", 1e-3),
-        scheme=d.get("scheme", "euler"),
+        scheme=d.get("scheme", DEFAULT_SCHEME),
         duration=d.get("duration"),
         tracking_gain=d.get("tracking_gain", 0.0),
         ee_point=d.get("ee_point", "ee"),

@@ -215,7 +215,11 @@ SCENARIO: dict = {
     "description": Field("string", max_length=2000, doc="free text"),
     "dt": Field("number", "s", 1e-6, 0.1, doc="time step of the explicit scheme"),
     "duration": _pos("s", 1e6, "run length; absent: the trajectory's own duration"),
-    "scheme": Field("choice", choices=("euler", "symplectic"), doc="integration scheme (docs/equations.md)"),
+    "scheme": Field(
+        "choice",
+        choices=("euler", "symplectic"),
+        doc="time-stepping scheme (docs/equations.md); absent: symplectic ('euler': the study's, 0.1.0's default)",
+    ),
     "tracking_gain": _nonneg("1/s", GAIN, "end-effector position feedback gain (0: the study's open loop)"),
     "ee_point": Field("name", doc="the model point that tracks the trajectory"),
     "model": {

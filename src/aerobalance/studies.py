@@ -31,17 +31,19 @@ RS_COLUMNS = (
 )
 
 
-def rs_spec(values=None, duration: float = 19.0, name: str = "sliding-battery"):
-    """The shipped ``rs_study`` sweep spec, with its r_s values, period or preset changed."""
+def rs_spec(values=None, duration: float = 19.0, name: str = "sliding-battery", scheme: str | None = None):
+    """The shipped ``rs_study`` sweep spec, with its r_s values, period, preset or scheme changed."""
     d = shipped_spec(RS_SPEC)
     d.update(base=name, duration=duration)
     if values is not None:
         (param,) = d["parameters"]
         param["values"] = [float(v) for v in values]
+    if scheme is not None:
+        d["parameters"].append({"path": "scheme", "values": [scheme]})
     return spec_from_dict(d, name=RS_SPEC)
 
 
-def rs_study(values=None, duration: float = 19.0, name: str = "sliding-battery"):
+def rs_study(values=None, duration: float = 19.0, name: str = "sliding-battery", scheme: str | None = None):
     """Max |roll| and UAV drift of the static sliding battery against r_s (study §2.2, R4).
 
     Parameters
@@ -53,6 +55,8 @@ def rs_study(values=None, duration: float = 19.0, name: str = "sliding-battery")
         Figure-eight period and run length, s (the study's 19 or 10).
     name : str
         The preset varied (its battery body is ``battery``, on a slider ``qc`` along body x).
+    scheme : str, optional
+        The time-stepping scheme of every run (default: the scenario default).
 
     Returns
     -------
@@ -62,7 +66,7 @@ def rs_study(values=None, duration: float = 19.0, name: str = "sliding-battery")
         speed ``mechanism_max_speed`` (m/s) and ``roll_ratio_prev``, the previous row's max |roll|
         over this one's (> 1: the roll fell).
     """
-    spec = rs_spec(values, duration, name)
+    spec = rs_spec(values, duration, name, scheme)
     records = run_chunk(spec.base_dict, [(r.index, r.run_id, r.values) for r in spec.runs()], spec.metrics)
     rows = []
     for rec in records:

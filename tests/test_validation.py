@@ -4,9 +4,11 @@ Each registered preset (``preset_names()``, so a preset that lands later is vali
 its 10 s figure-eight (the picking presets their own 20 s path, with the payload force); MuJoCo
 replays the joint motion with the UAV under the same PID law, and UAV x, y and roll must agree:
 
-* max |Δroll| ≤ 2 % of our peak |roll|, or ≤ 1e-4 rad · Δt/1 ms where the roll itself is that
-  small (docs/design.md: small residuals: there the difference is our first-order scheme's O(Δt) error, and it
-  halves with Δt, see ``test_difference_is_first_order_in_dt``); the translation likewise (m);
+* max |Δroll|, |Δx| and |Δy| within the preset's own tolerances (its file's ``[validation]`` table,
+  issue 16): the difference the Δt study measured at Δt = 1 ms, extrapolated by its measured order
+  (first) to 2Δt (docs/validation.md, "Tolerances"). The difference is our first-order scheme's
+  O(Δt) error (``test_difference_is_first_order_in_dt``), so each preset's test checks the
+  difference it actually has; a 10 % heavier link fails every one (``test_a_wrong_model_fails``);
 * the replay's joint tracking error ≤ 1e-6 rad or m.
 
 A run is compared up to the first sample whose task-matrix condition exceeds 1e4 or whose joint
@@ -33,13 +35,12 @@ import pytest
 
 from aerobalance import cli, preset, preset_names, simulate
 from aerobalance.balancing import ZeroReactionTorque
+from aerobalance.presets import validation_tolerances
 from aerobalance.results import Result
 from aerobalance.scenario import Solver, Start, Stops
 from aerobalance.validation import replay as rp
 
 TIMESTEP = 5e-4  # s, MuJoCo RK4 step of the tests (see the module docstring)
-SHARE = 0.02  # of our peak (issue 8)
-FLOOR = 1e-4  # rad or m at Δt = 1 ms, scaled by Δt (docs/design.md: small residuals)
 TRACKING = 1e-6  # rad or m (issue 8)
 COND = 1e4  # task-matrix condition up to which a run is compared
 ACC = 1e3  # rad/s² or m/s²: joint acceleration up to which a run is compared
@@ -47,7 +48,7 @@ ACC = 1e3  # rad/s² or m/s²: joint acceleration up to which a run is compared
 
 @cache
 def validated(name: str):
-    return rp.validate(preset(name, duration=10.0), TIMESTEP)
+    return rp.validate(preset(name, duration=10.0), TIMESTEP, tolerances=validation_tolerances(name))
 
 
 def peaks(result, n: int):
@@ -63,7 +64,7 @@ def peaks(result, n: int):
 def test_replay_agrees_with_mujoco(name):
     result, rep = validated(name)
     n = len(rep.t)
-    floor = FLOOR * result.scenario.dt / 1e-3
+    tolerances = validation_tolerances(name, result.scenario.dt)
     assert np.array_equal(rep.t, result.t[:n])
     acc = np.abs(np.column_stack([result[f"{j}_acc"] for j in result.model.joint_names]))
     regular = (result["cond"] <= COND) & (acc.max(axis=1) <= ACC)
@@ -72,26 +73,29 @@ def test_replay_agrees_with_mujoco(name):
     for key, peak in peaks(result, n).items():
         diff = np.abs(getattr(rep, key) - result[key][:n]).max()
         assert diff == pytest.approx(rep.metrics[f"max_abs_d{key}"], abs=0.0)
-        assert diff <= max(SHARE * peak, floor), f"{name}: max |Δ{key}| {diff:.3e} (our peak {peak:.3e})"
+        assert diff <= tolerances[key], (
+            f"{name}: max |Δ{key}| {diff:.3e} (allowed {tolerances[key]:.3e}, peak {peak:.3e})"
+        )
     for j in result.model.joint_names:
         err = np.abs(rep.joints[j] - result[j][:n]).max()
         assert err <= TRACKING, f"{name}: joint {j} tracked to {err:.2e}"
     assert rep.metrics["passed"]
 
 
-@pytest.mark.parametrize(
-    "name, body",
-    [("initial-2r", "link2"), ("sliding-battery", "link2"), ("reaction-wheel", "link1"), ("arm-on-slider", "link1")],
-)
-def test_a_wrong_model_fails(name, body):
-    """A link 10 % heavier in our run only (MuJoCo keeps the true model): the roll check fails."""
+@pytest.mark.slow
+@pytest.mark.parametrize("name", preset_names())
+def test_a_wrong_model_fails(name):
+    """Link 1 10 % heavier in our run only (MuJoCo keeps the true model): every preset's roll check
+    fails under its own tolerance (measured 7.9× it for initial-3r-dls up to 2200× for dynamic-sliding-battery)."""
     scenario = preset(name, duration=10.0)
     true = scenario.model
-    wrong = true.with_body(body, mass=1.1 * true.body(body).mass)
-    rep = rp.replay(simulate(scenario.replace(model=wrong)), TIMESTEP, model=true)
+    wrong = scenario.replace(model=true.with_body("link1", mass=1.1 * true.body("link1").mass))
+    result = simulate(wrong)
+    tolerances = validation_tolerances(name)
+    rep = rp.replay(result, TIMESTEP, model=true, until=rp.resolved_until(result), tolerances=tolerances)
     m = rep.metrics
     assert not m["passed"]
-    assert m["max_abs_droll"] > 2 * m["droll_allowed"], m["max_abs_droll"]  # measured 3.2–10×
+    assert m["max_abs_droll"] > 2 * tolerances["roll"], m["max_abs_droll"]
 
 
 def test_unresolved_part_does_not_validate():

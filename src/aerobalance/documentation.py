@@ -25,7 +25,7 @@ from collections.abc import Callable
 from itertools import pairwise
 from pathlib import Path
 
-from .claims import CLAIMS, ROUND_OFF_DEG, StudyRuns, counts, evaluate_all
+from .claims import CLAIMS, ROUND_OFF_DEG, StudyRuns, counts, evaluate_all, scheme_disagreements
 from .report import PERIODS, Table, configuration_pages, markdown_table, metrics_table, roll_cell
 
 BLOCK = re.compile(
@@ -108,6 +108,18 @@ def claims_table(runs: StudyRuns, first: int = 1, last: int = len(CLAIMS)) -> st
         for c in CLAIMS[first - 1 : last]
     ]
     return "\n".join(markdown_table(Table(["claim", "study", "statement", "ours", "status", "reason"], rows)))
+
+
+def schemes_table(runs: StudyRuns) -> str:
+    """The claims whose status the study's Euler scheme gives differently from the default."""
+    rows = [
+        [c.id, f"§{c.section}", c.text, ours.status, euler.status, euler.measured]
+        for c, ours, euler in scheme_disagreements(runs, "euler")
+    ]
+    if not rows:
+        return "The study's Euler scheme gives every claim the status the default gives.\n"
+    header = ["claim", "study", "statement", "default (symplectic)", "euler", "ours under euler"]
+    return "\n".join(markdown_table(Table(header, rows)))
 
 
 def metrics(runs: StudyRuns, names) -> str:
@@ -350,13 +362,14 @@ TRACKING_FLOOR = 1e-9  # rad or m: joint tracking below this is round-off of the
 def validation_rows(runs: StudyRuns) -> list[dict]:
     """`aerobalance validate --all`'s rows (every preset replayed in MuJoCo), computed once per runs."""
     if "validation" not in runs.extra:
-        from .presets import preset, preset_names
+        from .presets import preset, preset_names, validation_tolerances
         from .validation.replay import table_row, validate
 
         rows = []
         for name in preset_names():
             scenario = preset(name) if name.startswith("pick/") else preset(name, duration=VALIDATION_PERIOD)
-            rows.append(table_row(name, validate(scenario, VALIDATION_TIMESTEP)[1]))
+            tolerances = validation_tolerances(name)
+            rows.append(table_row(name, validate(scenario, VALIDATION_TIMESTEP, tolerances=tolerances)[1]))
         runs.extra["validation"] = rows
     return runs.extra["validation"]
 
@@ -401,6 +414,22 @@ def validation_table(runs: StudyRuns) -> str:
         "joint tracking (rad, m)",
         "result",
     ]
+    return "\n".join(_raw_markdown(Table(header, rows)))
+
+
+def validation_tolerances_table(runs: StudyRuns) -> str:
+    """Every preset's own tolerances (its file's ``[validation]`` table, at Δt = 1 ms) beside the
+    difference the validation table measured, as a share of the tolerance."""
+    from .presets import validation_tolerances
+
+    rows = []
+    for r in validation_rows(runs):
+        tolerances = validation_tolerances(r["preset"])
+        cells = [r["preset"]]
+        for key in ("roll", "x", "y"):
+            cells += [f"{tolerances[key]:.2g}", f"{100 * r[f'max_abs_d{key}'] / tolerances[key]:.0f}"]
+        rows.append(cells)
+    header = ["preset", "Δroll allowed (rad)", "used (%)", "Δx allowed (m)", "used (%)", "Δy allowed (m)", "used (%)"]
     return "\n".join(_raw_markdown(Table(header, rows)))
 
 
@@ -579,6 +608,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "claims-R14-R15": lambda runs: claims_table(runs, 14, 15),
     "claims-R16-R24": lambda runs: claims_table(runs, 16, 24),
     "claims-R25-R31": lambda runs: claims_table(runs, 25, 31),
+    "claims-schemes": schemes_table,
     "metrics-chapters-2-3": lambda runs: metrics(runs, CH23),
     "metrics-redundant": lambda runs: metrics(runs, REDUNDANT),
     "pick-table": pick_table,
@@ -593,6 +623,7 @@ BLOCKS: dict[str, Callable[[StudyRuns], str]] = {
     "sizing-table": sizing_table,
     "battery-mass-table": battery_mass_table,
     "optimize-examples": optimize_examples_table,
+    "validation-tolerances": validation_tolerances_table,
 }
 
 

@@ -73,6 +73,18 @@ def _scenarios(args):
     return [scenario_arg(n, duration(n)) for n in names]
 
 
+def _tolerances(scenario):
+    """The preset's own tolerances (docs/validation.md) when ``scenario`` is a preset's validation run
+    (its 10 s figure-eight or picking path, any Δt); None otherwise (the general rule)."""
+    from ..presets import preset, preset_names, validation_tolerances
+
+    if scenario.name not in preset_names():
+        return None
+    if scenario.replace(dt=1e-3) != preset(scenario.name, duration=DURATION):
+        return None
+    return validation_tolerances(scenario.name, scenario.dt)
+
+
 def _file_name(name: str) -> str:
     from ..outputs import safe_name
 
@@ -99,8 +111,9 @@ def run(args) -> int:
         from ..plotting import save
         from ..plotting.validation import dt_study_figure, overlay_figure
     note = (
-        f"MuJoCo RK4, largest step {args.timestep:g} s; allowed: max(2 % of our peak, "
-        "1e-4 rad or m · Δt/1 ms); joint tracking ≤ 1e-6. "
+        f"MuJoCo RK4, largest step {args.timestep:g} s; allowed: a preset's own tolerances for its 10 s "
+        "figure-eight or picking path (docs/validation.md), else max(2 % of our peak, 1e-4 rad or m · Δt/1 ms); "
+        "joint tracking ≤ 1e-6. "
         + (
             "All that ran is compared.\n\n"
             if args.full
@@ -111,14 +124,15 @@ def run(args) -> int:
     rows, study = [], []
     ok = True
     for scenario in scenarios:
-        result, rep = validate(scenario, args.timestep, full=args.full)
+        result, rep = validate(scenario, args.timestep, full=args.full, tolerances=_tolerances(scenario))
         rows.append(table_row(scenario.name, rep))
         ok = ok and rep.metrics["passed"]
         if plots:
             save(overlay_figure(rep, result.q0, scenario.name), out / f"validation_{_file_name(scenario.name)}.png")
         if args.dt_study:
             for dt in DT_STUDY:
-                _, rep_dt = validate(scenario.replace(dt=dt), args.timestep, full=args.full)
+                changed = scenario.replace(dt=dt)
+                _, rep_dt = validate(changed, args.timestep, full=args.full, tolerances=_tolerances(changed))
                 study.append(dict(table_row(scenario.name, rep_dt), dt_ms=1e3 * dt))
     _print_and_write(rows, out, "validate", COLUMNS, note)
     if args.dt_study:

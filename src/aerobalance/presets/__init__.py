@@ -8,7 +8,9 @@ of a scenario file (``[[laws]]``, ``[start]``, ``[solver]``, ``[stops]``, ``[bod
   whole ``[model]`` table;
 * ``extends``: presets (or overlays such as ``picking``) whose tables this one is laid over, in
   order; tables merge key by key, arrays (``[[laws]]``) are replaced. A description may name the
-  first one's ``{base}``, ``{base_section}`` and ``{base_description}``.
+  first one's ``{base}``, ``{base_section}`` and ``{base_description}``;
+* ``[validation]``: the MuJoCo replay's allowed max |Δroll| (rad), |Δx| and |Δy| (m) at Δt = 1 ms,
+  from the preset's Δt study (docs/validation.md, "Tolerances"; :func:`validation_tolerances`).
 
 Without a ``[trajectory]`` a preset runs the study's figure-eight of period ``duration``.
 :file:`index.toml` lists the presets in order.
@@ -31,7 +33,7 @@ if TYPE_CHECKING:
     from ..scenario import Scenario
 
 FOLDER = files(__package__)
-PRESET_KEYS = {"section", "description", "extends", "model"}
+PRESET_KEYS = {"section", "description", "extends", "model", "validation"}
 
 
 @cache
@@ -68,6 +70,16 @@ def preset_info(name: str) -> tuple[str, str]:
     return table["section"], table["description"]
 
 
+def validation_tolerances(name: str, dt: float = 1e-3) -> dict[str, float]:
+    """The preset's allowed MuJoCo replay differences at step ``dt`` (s): {'roll': rad, 'x': m, 'y': m}.
+
+    Its file gives them at Δt = 1 ms; the difference is the scheme's first-order error, so they
+    scale with Δt (docs/validation.md, "Tolerances").
+    """
+    table = _table(name)["validation"]
+    return {key: float(table[key]) * (dt / 1e-3) for key in ("roll", "x", "y")}
+
+
 def _table(name: str) -> dict:
     if name not in preset_names():
         raise field_error("preset", f"one of {', '.join(preset_names())}", name)
@@ -82,6 +94,7 @@ def preset(name: str, duration: float = 19.0, **changes) -> Scenario:
     """
     table = copy.deepcopy(_table(name))
     section, description = table.pop("section"), table.pop("description")
+    table.pop("validation", None)
     model = table.pop("model")
     d = {
         "name": name,

@@ -251,7 +251,12 @@ def _substep(dt: float, timestep: float) -> tuple[float, int]:
 
 
 def replay(
-    result, timestep: float = 2.5e-4, integrator: str = "RK4", model: Model | None = None, until: float | None = None
+    result,
+    timestep: float = 2.5e-4,
+    integrator: str = "RK4",
+    model: Model | None = None,
+    until: float | None = None,
+    tolerances: dict[str, float] | None = None,
 ) -> Replay:
     """Replay a finished run in MuJoCo and compare the UAV's x, y and roll.
 
@@ -269,6 +274,9 @@ def replay(
         that the check can fail.
     until : float, optional
         Replay and compare only the samples up to this time, s (default: all that ran).
+    tolerances : dict, optional
+        Allowed max |Δroll| (rad), |Δx|, |Δy| (m) under keys ``roll``, ``x``, ``y``: a preset's own
+        (:func:`aerobalance.presets.validation_tolerances`); default :func:`allowed`.
 
     Returns
     -------
@@ -394,7 +402,7 @@ def replay(
         ours={k: ours[k].copy() for k in ("x", "y", "roll")},
         joints={n: q[:, 3 + i] for i, n in enumerate(names)},
     )
-    rep.metrics = compare(rep, result.q0, dt)
+    rep.metrics = compare(rep, result.q0, dt, tolerances)
     rep.metrics.update(
         timestep=h,
         integrator=integrator,
@@ -423,21 +431,29 @@ def resolved_until(result, cond_limit: float = COND_RESOLVED, acc_limit: float =
     return float(result.t[max(over[0] - 1, 0)])
 
 
-def validate(scenario, timestep: float = 2.5e-4, integrator: str = "RK4", full: bool = False):
+def validate(
+    scenario,
+    timestep: float = 2.5e-4,
+    integrator: str = "RK4",
+    full: bool = False,
+    tolerances: dict[str, float] | None = None,
+):
     """Simulate a scenario and replay it in MuJoCo: ``(result, replay)``.
 
     The replay covers the samples up to :func:`resolved_until` (all of them with ``full``);
     ``replay.metrics['resolved_until']`` says where the comparison stopped (None: the whole run).
+    ``tolerances``: as :func:`replay`.
     """
     result = simulate(scenario)
     until = None if full else resolved_until(result)
-    rep = replay(result, timestep, integrator, until=until)
+    rep = replay(result, timestep, integrator, until=until, tolerances=tolerances)
     rep.metrics["resolved_until"] = until
     return result, rep
 
 
-def compare(rep: Replay, q0, dt: float) -> dict:
-    """Differences of MuJoCo's x, y, roll from ours: max, share of our peak, allowed, passed."""
+def compare(rep: Replay, q0, dt: float, tolerances: dict[str, float] | None = None) -> dict:
+    """Differences of MuJoCo's x, y, roll from ours: max, share of our peak, allowed (``tolerances``
+    by ``roll``, ``x``, ``y``, else :func:`allowed`), passed."""
     m = {}
     ok = True
     for key, ref, floor in (
@@ -452,7 +468,7 @@ def compare(rep: Replay, q0, dt: float) -> dict:
         m[f"max_abs_d{tag}"] = diff
         m[f"peak_{tag}"] = peak
         m[f"d{tag}_share"] = diff / peak if peak > 0 else math.inf
-        m[f"d{tag}_allowed"] = allowed(peak, floor, dt)
+        m[f"d{tag}_allowed"] = tolerances[key] if tolerances else allowed(peak, floor, dt)
         ok = ok and diff <= m[f"d{tag}_allowed"]
     m["passed"] = ok
     return m

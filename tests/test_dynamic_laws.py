@@ -207,14 +207,14 @@ def test_dynamic_battery_oscillates_at_the_pendulum_frequency_of_r_s():
     assert battery_frequency(base) == pytest.approx(1.125 * expected, rel=0.03)
 
 
-def vibration_growth(dt) -> float:
+def vibration_growth(dt, scheme="euler") -> float:
     """Last over first eighth of max |qc_vel(dynamic) − qc_vel(static)| for the battery at
     r_s = −0.01 m, 19 s figure-eight: the battery's own oscillation, growing or not."""
-    base = ab.preset("dynamic-sliding-battery", duration=19.0, dt=dt)
+    base = ab.preset("dynamic-sliding-battery", duration=19.0, dt=dt, scheme=scheme)
     joint = base.model.body("battery").joint
     model = base.model.with_body("battery", joint=dataclasses.replace(joint, origin=(0.0, -0.01)))
     dynamic = ab.simulate(base.replace(model=model))
-    static = ab.simulate(ab.preset("sliding-battery", duration=19.0, dt=dt).replace(model=model))
+    static = ab.simulate(ab.preset("sliding-battery", duration=19.0, dt=dt, scheme=scheme).replace(model=model))
     assert dynamic.termination == static.termination == "completed"
     eighths = np.array_split(np.abs(dynamic["qc_vel"] - static["qc_vel"]), 8)
     return eighths[-1].max() / eighths[0].max()
@@ -223,9 +223,12 @@ def vibration_growth(dt) -> float:
 def test_dynamic_battery_near_the_cog_needs_a_finer_step():
     """At r_s = −0.01 m (5 Hz) the discrete law (T lagged one step, explicit update) pumps
     energy into the battery's oscillation: ×2100 over the 19 s run at Δt = 1 ms (roll 0.012°
-    instead of 3e-4°), ×2.4 at 0.25 ms. At the study's −0.03 m it does not grow (×1.0)."""
+    instead of 3e-4°), ×2.4 at 0.25 ms, under the study's Euler. At the study's −0.03 m it does not
+    grow (×1.0). The default symplectic scheme cancels T extrapolated to the step, and the
+    oscillation decays at 1 ms already (docs/equations.md, time-stepping scheme)."""
     assert vibration_growth(1e-3) > 100
     assert vibration_growth(2.5e-4) < 5
+    assert vibration_growth(1e-3, "symplectic") < 1  # measured 0.69
 
 
 # --- the body sets of docs/design.md: body sets -------------------------------------------------------------

@@ -174,10 +174,12 @@ def test_zero_torque_target_takes_the_payload_moment_only_with_its_gravity_term(
     q, qd = r.q(), r.qd()
     grasp = int(round(r.scenario.payload.grasp_time / dt))
     residual, swapped = [], []
+    # the gravity moment of the step from k to k + 1 is taken at q_k (Euler) or q_{k+1} (symplectic)
+    late = int(r.scenario.scheme == "symplectic")
     for k in range(grasp, len(r.t) - 1, 53):
         p_arm = kin.momentum(model, q[k], qd[k], zrt)
         v_x_p = r["vx"][k] * p_arm[1] - r["vy"][k] * p_arm[0]
-        weight = -g * m_set * (kin.system_cog(model, q[k], zrt)[0] - r["x"][k])
+        weight = -g * m_set * (kin.system_cog(model, q[k + late], zrt)[0] - r["x"][k + late])
         payload = (r["ee_x"][k] - r["x"][k]) * r["payload_fy"][k] - (r["ee_y"][k] - r["y"][k]) * r["payload_fx"][k]
         change = r["K_arm"][k + 1] - r["K_arm"][k]
         tau = weight + payload if gravity else 0.0
@@ -199,8 +201,9 @@ def _momentum_residual(r, payload=True):
     moving UAV CoG with −v_B × P], all from the logged columns; system CoG from the logged q."""
     model, dt, g = r.model, r.scenario.dt, r.model.gravity
     mass = model.total_mass
-    q = r.q()[:-1]
-    xg = np.array([kin.system_cog(model, qk)[0] for qk in q])
+    # the gravity moment of the step from k to k + 1 at q_k (Euler) or q_{k+1} (symplectic)
+    q = r.q()[1:] if r.scenario.scheme == "symplectic" else r.q()[:-1]
+    xg = np.array([kin.system_cog(model, qk)[0] for qk in q]) - q[:, 0]
     c = {
         k: r[k][:-1]
         for k in ("U1", "U2", "roll", "x", "y", "vx", "vy", "ee_x", "ee_y", "Px", "Py", "payload_fx", "payload_fy")
@@ -211,7 +214,7 @@ def _momentum_residual(r, payload=True):
             -c["U1"] * np.sin(c["roll"]) + fx,
             c["U1"] * np.cos(c["roll"]) - mass * g + fy,
             c["U2"]
-            - mass * g * (xg - c["x"])
+            - mass * g * xg
             + (c["ee_x"] - c["x"]) * fy
             - (c["ee_y"] - c["y"]) * fx
             - (c["vx"] * c["Py"] - c["vy"] * c["Px"]),

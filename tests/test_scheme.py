@@ -17,7 +17,7 @@ def test_arm_on_slider_long_run_grows_under_euler_and_stays_bounded_when_symplec
     # the zero-torque arm side is an undamped oscillator (≈ 3.4 Hz); explicit Euler grows it at
     # ω²Δt/2 ≈ 0.22 /s, ×e^13 over 60 s; the symplectic scheme keeps its amplitude
     long = ab.preset("arm-on-slider", duration=19).replace(duration=60.0)
-    euler = ab.simulate(long)
+    euler = ab.simulate(long.replace(scheme="euler"))
     symplectic = ab.simulate(long.replace(scheme="symplectic"))
     print(f"60 s EE max error: euler {_ee_error(euler) * 1e3:.3g} mm, symplectic {_ee_error(symplectic) * 1e3:.3g} mm")
     assert _ee_error(euler) > 0.01
@@ -40,7 +40,7 @@ def test_schemes_agree_to_first_order(name):
     # where the roll itself is already an O(Δt) residual, as for the balanced presets)
     def gap(dt):
         s = ab.preset(name, duration=10).replace(dt=dt)
-        e, y = ab.simulate(s), ab.simulate(s.replace(scheme="symplectic"))
+        e, y = ab.simulate(s.replace(scheme="euler")), ab.simulate(s.replace(scheme="symplectic"))
         return np.abs(e["roll"] - y["roll"]).max() / np.abs(e["roll"]).max()
 
     g1, g2 = gap(1e-3), gap(5e-4)

@@ -253,15 +253,18 @@ def test_r14_only_joint_position_and_velocity_limits_stop_the_study_runs(study_c
         assert max(abs(x.uav_x) for x in s.lines) < 0.02
 
 
-def test_r14_our_singular_stops_are_the_study_velocity_limit_stops(study_criteria):
+def test_r14_our_singular_stops_are_the_study_velocity_limit_stops():
     """With a condition limit of 1e4, some arm-on-slider lines end ``singular``: the task matrix
     (end-effector rows + zero-torque row) nears a singularity, and the study's velocity limit is
-    met 1–22 ms later, 0.1–2.2 mm further on (docs/workspace.md): the same stop, named earlier."""
-    sc = preset("arm-on-slider")
+    met 1–22 ms later, 0.1–2.2 mm further on (docs/workspace.md): the same stop, named earlier.
+    Measured under the study's Euler scheme, as docs/workspace.md reports it (under the symplectic
+    default the 48° fast line meets its velocity limit 71 ms after its singular stop)."""
+    sc = preset("arm-on-slider", scheme="euler")
     stops = dataclasses.replace(workspace_stops(sc), condition_limit=1e4)
+    criteria = dataclasses.replace(workspace_stops(sc), condition_limit=math.inf)
     n_singular = 0
     for speed in ("slow", "fast"):
-        for x, y in zip(scan(sc, speed=speed, stops=stops).lines, study_criteria[("arm-on-slider", speed)].lines):
+        for x, y in zip(scan(sc, speed=speed, stops=stops).lines, scan(sc, speed=speed, stops=criteria).lines):
             if x.cause == "singular":
                 n_singular += 1
                 assert y.cause == "velocity-limit"
@@ -289,7 +292,10 @@ def test_r14_asymmetry_is_set_by_the_initial_configuration(study, name):
     for x in scan(mirrored, directions=12, speed="fast").lines:
         o = ref[round(180 - x.direction_deg) % 360]
         assert (x.cause, x.joint) == (o.cause, o.joint)
-        assert math.dist((x.x, x.y), (-o.x, o.y)) < 1e-9
+        # the same point to round-off, or within 5 steps of the fast line (0.2 m/s · 5 ms): a steep
+        # approach to a velocity limit can move the stop by a few steps (the dynamic battery under the
+        # symplectic scheme: 3 steps at 120°, 2 at 150°)
+        assert math.dist((x.x, x.y), (-o.x, o.y)) < 1e-3
 
 
 @pytest.mark.parametrize("speed", ["slow", "fast"])

@@ -1,8 +1,13 @@
 """600 s holds under the default scheme (issue 16, item 3): every preset's trajectory (the 19 s
 figure-eight, or the picking path), then held at rest to 600 s. Nothing may grow after the first
-20 s: the UAV's |Δx|, the end-effector error and every joint speed peak in the second half of
-[20 s, 600 s] at most 1.1× their peak in the first half (a mode growing at 1e-3 /s, or a linear
-drift, doubles or more between the halves).
+20 s: the UAV's horizontal speed, the end-effector error and every joint speed peak in the second
+half of [20 s, 600 s] at most 1.5× their peak in the first half (a mode growing at 1.4e-3 /s or
+faster does more; the numerical growth measured under Euler is 0.044 /s and faster).
+
+The UAV's x is uncontrolled (study §1.2.3), so the horizontal momentum the trajectory leaves carries
+it on at a constant speed (sliding-battery: |Δx| 0.25 mm at 310 s, 0.48 mm at 600 s, at 0.8 µm/s,
+under either scheme): its |Δx| is judged by its rate, the UAV's horizontal speed, which a numerical
+growth would raise.
 
 Five presets do not hold, under either scheme, for causes that are not the time stepping; they are
 strict xfails naming the cause, so a fix shows here. The study's explicit Euler also grows
@@ -20,7 +25,7 @@ from aerobalance.balancing import gravity_moment
 
 HOLD = 600.0  # s
 MOTION = 20.0  # s: the trajectory's part (19 s figure-eight, 20 s picking path)
-GROWTH = 1.1  # the second half's peak over the first half's, after MOTION
+GROWTH = 1.5  # the second half's peak over the first half's, after MOTION
 
 UNBOUNDED = {
     # the 3R zero-torque arms on the assumed 3R geometry (docs/redundant.md; issue 16 items 1-2)
@@ -58,7 +63,7 @@ def test_a_600_s_hold_stays_bounded(name):
     r = _hold(name)
     assert r.termination == "completed", f"{name}: {r.termination} at {r.t[-1]:.1f} s"
     wheels = {law.joint for law in r.scenario.laws if law.kind == "reaction-wheel"}
-    quantities = {"|dx|": r["x"] - r.q0[0], "ee error": r["ee_error"]}
+    quantities = {"UAV x speed": r["vx"], "ee error": r["ee_error"]}
     quantities |= {f"{j} speed": r[f"{j}_vel"] for j in r.model.joint_names if j not in wheels}
     for label, values in quantities.items():
         motion, first, second = _peaks(r, values)

@@ -196,7 +196,7 @@ class Result:
         }
 
     def _violations(self, stats: _ColumnStats) -> list[dict[str, Any]]:
-        """Every limit the run left while no stop watched it (docs/scenario.md, limit violations):
+        """Every limit the run left while no stop watched it (docs/design.md, "Limit violations"):
         a joint's ``position_limits`` (unless ``stops.joint_limits``), its ``velocity_limit``
         (unless ``stops.velocity_limits``) and a reaction wheel's ``speed_limit``.
 

@@ -9,8 +9,8 @@ it on at a constant speed (sliding-battery: |Δx| 0.25 mm at 310 s, 0.48 mm at 6
 under either scheme): its |Δx| is judged by its rate, the UAV's horizontal speed, which a numerical
 growth would raise.
 
-Five presets do not hold, under either scheme, for causes that are not the time stepping; they are
-strict xfails naming the cause, so a fix shows here. The study's explicit Euler also grows
+Six presets do not hold, under either scheme, for causes that are not the time stepping (their growth
+does not shrink with Δt); they are strict xfails naming the cause, so a fix shows here. The study's explicit Euler also grows
 ``arm-on-slider`` and ``arm-on-slider-3r`` (singular at 79 s and 85 s) and ``dynamic-sliding-battery``
 (crash at 326 s); docs/design.md, "Time stepping".
 """
@@ -36,6 +36,9 @@ UNBOUNDED = {
     # absorb: a mode that grows at ≈ 0.04 /s whatever Δt (ee-error stop at 116 s; 147 s at 0.5 ms)
     "pick/arm-on-slider": "payload on the zero-torque arm side: grows at ≈ 0.04 /s, ee-error at 116 s",
     "pick/arm-on-slider-3r": "payload on the zero-torque arm side: ee-error at 182 s",
+    # a slow mode of the redundant arm on the slider (minimum norm, nothing holds its null space):
+    # the UAV's x-speed ripple grows ×1.34 per minute at Δt = 1 ms and at 0.5 ms alike
+    "arm-on-slider-3r": "UAV x-speed ripple grows at 0.005 /s whatever Δt (9.8e-5 m/s by 600 s)",
 }
 
 

@@ -60,8 +60,8 @@ SOLVERS = schema.SCENARIO["solver"]["method"].choices
 # 'symplectic': the position-dependent gravity moments taken at q_{k+1}, so undamped modes
 # (the arm on the slider's 3.4 Hz one) neither grow nor decay (docs/design.md: small residuals, docs/equations.md)
 SCHEMES = schema.SCENARIO["scheme"].choices
-# the default since issue 16 (0.1.0's was 'euler'): it keeps every preset whose 600 s hold is bounded
-# at all bounded, where Euler grows two of them without bound (docs/design.md, time stepping). A file
+# the default since issue 16 (0.1.0's was 'euler'): it keeps bounded the 600 s hold of every preset whose
+# hold does not grow for reasons of its own, where Euler grows three more (docs/design.md, time stepping). A file
 # without `scheme` runs it; every file a run writes names its scheme, so it reruns to the same bits
 DEFAULT_SCHEME = "symplectic"
 

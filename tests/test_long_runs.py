@@ -9,10 +9,10 @@ it on at a constant speed (sliding-battery: |Δx| 0.25 mm at 310 s, 0.48 mm at 6
 under either scheme): its |Δx| is judged by its rate, the UAV's horizontal speed, which a numerical
 growth would raise.
 
-Six presets do not hold, under either scheme, for causes that are not the time stepping (their growth
-does not shrink with Δt); they are strict xfails naming the cause, so a fix shows here. The study's explicit Euler also grows
-``arm-on-slider`` and ``arm-on-slider-3r`` (singular at 79 s and 85 s) and ``dynamic-sliding-battery``
-(crash at 326 s); docs/design.md, "Time stepping".
+Six presets do not hold, under either scheme, for causes that are not the time stepping (their
+growth does not shrink with Δt); they are strict xfails naming the cause, so a fix shows here. The
+study's explicit Euler also grows ``arm-on-slider`` and ``dynamic-sliding-battery`` (singular at 79 s,
+crash at 326 s) and blows ``arm-on-slider-3r`` up at 85 s; docs/design.md, "Time stepping".
 """
 
 from __future__ import annotations

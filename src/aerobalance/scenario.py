@@ -63,6 +63,10 @@ SOLVERS = schema.SCENARIO["solver"]["method"].choices
 # 'symplectic': the position-dependent gravity moments taken at q_{k+1}, so undamped modes
 # (the arm on the slider's 3.4 Hz one) neither grow nor decay (docs/design.md: small residuals, docs/equations.md)
 SCHEMES = schema.SCENARIO["scheme"].choices
+# the default since issue 16 (0.1.0's was 'euler'): it keeps bounded the 600 s hold of every preset whose
+# hold does not grow for reasons of its own, where Euler grows three more (docs/design.md, time stepping). A file
+# without `scheme` runs it; every file a run writes names its scheme, so it reruns to the same bits
+DEFAULT_SCHEME = "symplectic"
 
 
 @dataclass(frozen=True)
@@ -111,6 +115,10 @@ class Stops:
     uav_translation : m of horizontal UAV travel that stops the run (workspace scans: 0.02).
     ee_error : m of end-effector tracking error that stops the run.
     crash_roll : rad of roll that counts as a crash (69°: far past any balanced flight).
+    accept_violations : the limits a run may leave and still count as a success, each
+        ``"<joint>.<limit>"`` with limit ``position``, ``velocity`` or ``wheel_speed``
+        (docs/design.md, "Limit violations"); a violation not listed makes ``aerobalance run``
+        exit 1.
     """
 
     crash_drop: float = 0.5
@@ -120,6 +128,12 @@ class Stops:
     uav_translation: float | None = None
     ee_error: float | None = None
     crash_roll: float = 1.2
+    accept_violations: tuple[str, ...] = ()
+
+
+# the limits a run can leave with its stops off: a joint's position_limits and velocity_limit and a
+# reaction wheel's speed_limit (Result.violations)
+LIMIT_KINDS = ("position", "velocity", "wheel_speed")
 
 
 @dataclass(frozen=True)
@@ -157,7 +171,7 @@ class Scenario:
     payload: Payload | None = None
     dt: float = 1e-3
     duration: float | None = None
-    scheme: str = "euler"
+    scheme: str = DEFAULT_SCHEME
     tracking_gain: float = 0.0
     ee_point: str = "ee"
     description: str = ""
@@ -203,6 +217,15 @@ class Scenario:
         for i, j in enumerate(joints):
             if j not in self.model.joint_names or j in joints[:i]:
                 raise field_error("actuators", f"distinct joints of the model {list(self.model.joint_names)}", j)
+        for i, accepted in enumerate(self.stops.accept_violations):
+            joint, _, kind = accepted.rpartition(".")
+            if joint not in self.model.joint_names or kind not in LIMIT_KINDS:
+                raise field_error(
+                    f"stops.accept_violations[{i}]",
+                    f"'<joint>.<limit>' with joint in {list(self.model.joint_names)} and limit one of "
+                    f"{', '.join(LIMIT_KINDS)}",
+                    accepted,
+                )
         sets = SetTable(self.model, self.bodies)
         for law in self.laws:
             law.validate(self.model, sets)
@@ -262,7 +285,9 @@ class Scenario:
             d["controller"]["position"] = dataclasses.asdict(self.controller.position)
         d["solver"] = {**dataclasses.asdict(self.solver), "weights": list(self.solver.weights)}
         d["start"] = {"ee": list(self.start.ee), "guess": dict(self.start.guess), "fixed": dict(self.start.fixed)}
-        d["stops"] = {k: v for k, v in dataclasses.asdict(self.stops).items() if v is not None}
+        # an empty list is left out, so a scenario without accepted violations hashes as before
+        stops = dataclasses.asdict(self.stops)
+        d["stops"] = {k: list(v) if isinstance(v, tuple) else v for k, v in stops.items() if v not in (None, ())}
         d["bodies"] = {k: list(v) for k, v in dataclasses.asdict(self.bodies).items()}
         if self.payload is not None:
             d["payload"] = dataclasses.asdict(self.payload)
@@ -395,7 +420,7 @@ def scenario_from_dict(d: dict[str, Any]) -> Scenario:
         bodies=dataclass_from_dict(BodySets, d.get("bodies", {}), "bodies"),
         payload=dataclass_from_dict(Payload, d["payload"], "payload") if "payload" in d else None,
         dt=d.get("dt", 1e-3),
-        scheme=d.get("scheme", "euler"),
+        scheme=d.get("scheme", DEFAULT_SCHEME),
         duration=d.get("duration"),
         tracking_gain=d.get("tracking_gain", 0.0),
         ee_point=d.get("ee_point", "ee"),

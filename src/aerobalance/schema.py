@@ -223,7 +223,11 @@ SCENARIO: dict = {
     "description": Field("string", max_length=2000, doc="free text"),
     "dt": Field("number", "s", 1e-6, 0.1, doc="time step of the explicit scheme"),
     "duration": _pos("s", 1e6, "run length; absent: the trajectory's own duration"),
-    "scheme": Field("choice", choices=("euler", "symplectic"), doc="integration scheme (docs/equations.md)"),
+    "scheme": Field(
+        "choice",
+        choices=("euler", "symplectic"),
+        doc="time-stepping scheme (docs/equations.md); absent: symplectic ('euler': the study's, 0.1.0's default)",
+    ),
     "tracking_gain": _nonneg("1/s", GAIN, "end-effector position feedback gain (0: the study's open loop)"),
     "ee_point": Field("name", doc="the model point that tracks the trajectory"),
     "model": {
@@ -288,6 +292,11 @@ SCENARIO: dict = {
         "uav_translation": _pos("m", 1e3, "horizontal UAV travel that stops the run (absent: off)"),
         "ee_error": _pos("m", 1e3, "end-effector tracking error that stops the run (absent: off)"),
         "crash_roll": _pos("rad", 100.0, "|roll| that counts as a crash"),
+        "accept_violations": Field(
+            "names",
+            doc="limits the run may leave and still succeed: '<joint>.position', '<joint>.velocity' or "
+            "'<joint>.wheel_speed' (docs/design.md, limit violations)",
+        ),
     },
     "bodies": {
         "cog": Field("names", doc="bodies whose CoG the static laws balance (default: the arm chain)"),

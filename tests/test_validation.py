@@ -163,10 +163,11 @@ def validated_in_wind(name: str):
     )
 
 
-# arm-on-slider-3r crashes at 3.2 s in this wind with the hold (the arm on the slider does not survive
-# a moving roll set-point, still air included: docs/wind.md); the replay of its diverging last
-# second differs by 2.3 % of our peak |y − y₀|, past the 2 %
-DIVERGING_IN_WIND = {"arm-on-slider-3r"}
+# the arms on the slider crash in this wind with the hold (they do not survive a moving roll
+# set-point, still air included: docs/wind.md): arm-on-slider-3r at 3.2 s, arm-on-slider at 3.8 s
+# under the symplectic default; the replays of their diverging last second differ by 2.3 % and
+# 2.1 % of our peak |y − y₀|, past the 2 %
+DIVERGING_IN_WIND = {"arm-on-slider-3r", "arm-on-slider"}
 
 
 @pytest.mark.parametrize(

@@ -16,7 +16,6 @@ not depend on the executor or the worker count.
 from __future__ import annotations
 
 import copy
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,8 +71,8 @@ class Condition:
 def _unit(seed: int, *key: str) -> float:
     """A uniform number in [−1, 1) from the seed and a name: the same body gets the same draw in
     every configuration."""
-    hashed = hashlib.sha256(repr((seed, *key)).encode()).digest()
-    return np.random.default_rng(list(hashed)).uniform(-1.0, 1.0)
+    entropy = list(f"{seed}|{'|'.join(key)}".encode())  # a SeedSequence of the seed and the names
+    return np.random.default_rng(entropy).uniform(-1.0, 1.0)
 
 
 def uncertain_values(base_dict: dict, seed: int) -> dict:

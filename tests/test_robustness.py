@@ -71,7 +71,7 @@ def test_the_median_interval_is_the_asymptotic_one_of_a_sample_median():
     assert half == pytest.approx(1.96 * sigma * math.sqrt(math.pi / (2 * n)), rel=0.2)
 
 
-def test_the_ranking_orders_by_median_and_puts_incomplete_runs_last():
+def test_the_ranking_orders_by_completed_share_then_median():
     rng = np.random.default_rng(2)
     groups = [
         _group("worse", rng.normal(3.0, 0.1, 50)),
@@ -79,10 +79,13 @@ def test_the_ranking_orders_by_median_and_puts_incomplete_runs_last():
         _group("tied-a", rng.normal(2.0, 0.5, 50)),
         _group("tied-b", rng.normal(2.0, 0.5, 50)),
         _group("crashes", [0.1] * 49 + [0.1], ["completed"] * 49 + ["crash"]),
+        _group("crashes-more", [0.05] * 40 + [0.1] * 10, ["completed"] * 40 + ["crash"] * 10),
     ]
     rows = {r["configuration"]: r for r in ranking(groups)}
     assert rows["best"]["rank"] == 1 and (rows["best"]["rank_ci_low"], rows["best"]["rank_ci_high"]) == (1, 1)
-    assert rows["worse"]["rank"] == 4 and rows["crashes"]["rank"] == 5
+    assert rows["worse"]["rank"] == 4 and rows["crashes"]["rank"] == 5 and rows["crashes-more"]["rank"] == 6
+    for r in rows.values():  # the bootstrap's rank interval holds the rank
+        assert r["rank_ci_low"] <= r["rank"] <= r["rank_ci_high"]
     assert rows["crashes"]["completed_share"] == pytest.approx(49 / 50)
     for name in ("tied-a", "tied-b"):  # indistinguishable: each interval covers both places
         assert rows[name]["rank_ci_low"] == 2 and rows[name]["rank_ci_high"] == 3

@@ -34,6 +34,7 @@ METRICS = ("max_abs_roll_deg", "ee_rms_error", "ee_max_error", "max_abs_dx", "ma
 OPTIONAL_METRICS = ("rotor_saturated_time", "actuator_violations")
 EE_ERROR_STOP = 0.01  # m, as the picking presets' (docs/payload.md)
 BOOTSTRAP = 2000
+SHARE_WEIGHT = 1e9  # deg: a lower completed share outranks any median max |roll|
 CI = 0.95
 
 
@@ -203,9 +204,9 @@ def statistics(groups: list[GroupRuns]) -> list[dict]:
 def ranking(groups: list[GroupRuns], seed: int = 0) -> list[dict]:
     """Per condition, the configurations by median max |roll| (lowest first), with a bootstrap
     interval of the median and of the rank (percentile bootstrap over each group's runs,
-    :data:`BOOTSTRAP` resamples, :data:`CI`; Efron & Tibshirani 1993, ch. 13). A configuration
-    whose runs did not all complete ranks after every one that did (its median is over the
-    completed runs, shown with its completed share)."""
+    :data:`BOOTSTRAP` resamples, :data:`CI`; Efron & Tibshirani 1993, ch. 13). Configurations rank
+    first by their completed share (a balancer that keeps more runs alive is better, whatever its
+    roll), then by the median over their completed runs."""
     rng = np.random.default_rng(seed)
     lo_q, hi_q = 50 * (1 - CI), 50 * (1 + CI)
     rows = []
@@ -223,11 +224,11 @@ def ranking(groups: list[GroupRuns], seed: int = 0) -> list[dict]:
                 continue
             picks = rng.integers(0, len(rolls), (BOOTSTRAP, len(rolls)))
             samples.append((np.median(rolls), np.median(rolls[picks], axis=1)))
-        # a group with incomplete runs ranks after every complete one, in every resample too
-        last = np.where(np.array(shares) < 1.0, np.inf, 0.0)[:, None]
-        boot = np.maximum(np.array([s[1] for s in samples]), last)  # (configs, BOOTSTRAP)
+        # completed share first (higher ranks first), then the median: in every resample too
+        offset = (1.0 - np.array(shares))[:, None] * SHARE_WEIGHT
+        boot = np.array([s[1] for s in samples]) + offset  # (configs, BOOTSTRAP)
         ranks = boot.argsort(axis=0, kind="stable").argsort(axis=0, kind="stable") + 1
-        order = sorted(range(len(members)), key=lambda i: (shares[i] < 1.0, samples[i][0]))
+        order = sorted(range(len(members)), key=lambda i: (-shares[i], samples[i][0]))
         for place, i in enumerate(order, 1):
             finite = np.isfinite(samples[i][1]).all()
             rows.append(

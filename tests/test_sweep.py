@@ -338,14 +338,25 @@ def test_local_and_ray_give_identical_tables(local_small, tmp_path):
     assert pq.read_table(tmp_path / "ray" / "results.parquet").equals(pq.read_table(local_small / "results.parquet"))
 
 
+# in a fresh interpreter: forking this test process, whose earlier tests left threads running (a
+# vector environment's, Ray's), can deadlock a child, which is why the sweep forks only without them
+POOL = """
+import sys
+from pathlib import Path
+from aerobalance import sweep
+sweep.executors._start_method = lambda: sys.argv[1]
+spec = sweep.load_spec(Path(sys.argv[2]))
+sweep.run_sweep(spec, Path(sys.argv[3]), workers=2, chunk_size=1, progress=False, plots=False)
+"""
+
+
 @pytest.mark.parametrize("method", ["fork", "spawn"])
-def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_path, monkeypatch, method):
+def test_forked_and_spawned_pools_give_the_in_process_table(local_small, tmp_path, method):
     """Two workers, started either way (fork where safe, else spawn), give the one-process table."""
     if method not in __import__("multiprocessing").get_all_start_methods():
         pytest.skip(f"no {method} here")
-    monkeypatch.setattr(sweep.executors, "_start_method", lambda: method)
-    spec = sweep.load_spec(_spec(tmp_path, SMALL))
-    sweep.run_sweep(spec, tmp_path / method, workers=2, chunk_size=1, progress=False, plots=False)
+    spec = _spec(tmp_path, SMALL)
+    subprocess.run([sys.executable, "-c", POOL, method, str(spec), str(tmp_path / method)], check=True, timeout=600)
     assert _table_csv(tmp_path / method) == _table_csv(local_small)
 
 

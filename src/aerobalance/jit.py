@@ -43,6 +43,7 @@ COMPILED_SOURCES = (
     "kernel.py",
     "model/compiled.py",
     "balancing/*.py",
+    "turbulence_k.py",
 )
 
 

@@ -224,15 +224,11 @@ def turbulence(
     x = _sqrt_psd(P) @ noise_w[0]
     drive = noise_w @ G.T
     b = sigma_u * math.sqrt(1.0 - a * a)
-    p00, p01, p10, p11 = Phi[0, 0], Phi[0, 1], Phi[1, 0], Phi[1, 1]
-    c0, c1 = C[0] * sigma_w, C[1] * sigma_w
-    x0, x1 = float(x[0]), float(x[1])
-    for k in range(n):
-        u[k] = uk
-        w[k] = c0 * x0 + c1 * x1
-        if k + 1 < n:
-            uk = a * uk + b * noise_u[k + 1]
-            x0, x1 = p00 * x0 + p01 * x1 + drive[k + 1, 0], p10 * x0 + p11 * x1 + drive[k + 1, 1]
+    from .turbulence_k import dryden_recurrences_k  # compiled: numba only where turbulence is drawn
+
+    p00, p01, p10, p11 = (float(v) for v in Phi.ravel())
+    c0, c1 = float(C[0] * sigma_w), float(C[1] * sigma_w)
+    dryden_recurrences_k(a, b, noise_u, p00, p01, p10, p11, drive, c0, c1, float(uk), float(x[0]), float(x[1]), u, w)
     return u, w
 
 

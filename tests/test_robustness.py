@@ -55,6 +55,14 @@ def test_a_shared_body_gets_the_same_draw_in_every_configuration():
         )
 
 
+def test_the_realistic_profile_draws_the_gyro_bias_per_seed():
+    from aerobalance.robustness import GYRO_BIAS_SPREAD, group_spec
+
+    spec = group_spec("sliding-battery", Condition("still", realistic=True), 3, True, 1.0)
+    biases = [run.values["sensors.gyro_bias"] for run in spec.runs()]
+    assert len(set(biases)) == 3 and all(abs(b) <= GYRO_BIAS_SPREAD for b in biases)
+
+
 def _group(name, rolls, terminations=None):
     terms = terminations or ["completed"] * len(rolls)
     return GroupRuns(name, "still", {"max_abs_roll_deg": list(rolls), "termination": terms})

@@ -55,4 +55,9 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
         "position hold",
         "PID k_p 0.48 rad/m, k_i 0.20 rad/(m·s), k_d 0.38 rad·s/m (poles at −1.25 rad/s), tilt ±0.35 rad",
     ),
+    # issue 21: the robustness study's parameter uncertainty (docs/robustness.md)
+    (
+        "robustness uncertainty",
+        "per seed: masses ±10 %, CoG ±5 mm along the body's axis, link lengths ±2 %, gyro start-up bias ±0.01 rad/s",
+    ),
 )

@@ -5,7 +5,8 @@ A *condition* is an overlay of scenario tables (still air; Dryden turbulence of 
 intensity, seeded; optionally position hold and the realistic rotor/sensor profile) and a
 *seed* draws its random inputs: the turbulence and, with ``uncertainty``, the model's
 parameters (every mass ±10 % uniform, every centre of mass shifted by up to ±5 mm along its
-body's axis, every link length ±2 %). The draws depend on the seed and the body's name only, so configurations that
+body's axis, every link length ±2 %, and with the realistic profile the gyro's start-up bias
+±0.01 rad/s). The draws depend on the seed and the body's name only, so configurations that
 share a body (the UAV, the arm's links) share its draws: the comparison is on common random
 numbers. Each (configuration, condition) is one zip sweep (:func:`aerobalance.sweep.run_sweep`),
 so the study runs on local processes or Ray and resumes after an interruption; its statistics
@@ -29,6 +30,7 @@ WIND_CONDITIONS = ("still", "light", "moderate", "severe")
 MASS_SPREAD = 0.10  # relative, uniform (the issue's ±10 %)
 COM_SPREAD = 0.005  # m along the body's x axis, uniform (off the axis a pendulum's law refuses its bob)
 LENGTH_SPREAD = 0.02  # relative, uniform
+GYRO_BIAS_SPREAD = 0.01  # rad/s, uniform: a MEMS gyro's start-up bias, about 0.6 °/s (ASSUMPTION, docs/assumptions.md)
 METRICS = ("max_abs_roll_deg", "ee_rms_error", "ee_max_error", "max_abs_dx", "max_abs_dy", "termination")
 # summary keys the rotor and actuator effects report, collected where the base scenario has them
 OPTIONAL_METRICS = ("rotor_saturated_time", "actuator_violations")
@@ -113,6 +115,8 @@ def group_spec(config: str, condition: Condition, seeds: int, uncertainty: bool,
             values["wind.seed"] = seed
         if condition.realistic:
             values["sensors.seed"] = seed
+            if uncertainty:
+                values["sensors.gyro_bias"] = GYRO_BIAS_SPREAD * _unit(seed, "gyro", "bias")
         for path, value in values.items():
             columns.setdefault(path, []).append(value)
     known = summary_keys(base)

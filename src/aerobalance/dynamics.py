@@ -185,6 +185,16 @@ def set_reaction_k(wrench, mask, out):
             out[2] -= wrench[i, 5]
 
 
+def _point_forces(model: Model, forces) -> tuple[np.ndarray, np.ndarray]:
+    """(fext, fpt) of the kernels from a list of (body, world point (m), world force (N))."""
+    fext, fpt = np.zeros((model.n_bodies, 2)), np.zeros((model.n_bodies, 2))
+    for body, point, force in forces or ():
+        i = model.body_index(body)
+        fext[i] += force
+        fpt[i] = point
+    return fext, fpt
+
+
 def inverse_dynamics(model: Model, q, qd, qdd, forces=None, bodies=None):
     """Joint torques and the reaction of a body set on the UAV (study §3.1; docs/equations.md, "Inverse dynamics").
 
@@ -211,11 +221,7 @@ def inverse_dynamics(model: Model, q, qd, qdd, forces=None, bodies=None):
     abase, am = _split(model, qdd)
     nb, n = model.n_bodies, model.n_joints
     _, cs, p, c = _frames(model, q)
-    fext, fpt = np.zeros((nb, 2)), np.zeros((nb, 2))
-    for body, point, force in forces or ():
-        i = model.body_index(body)
-        fext[i] += force
-        fpt[i] = point
+    fext, fpt = _point_forces(model, forces)
     tau, wrench, acc = np.zeros(n), np.zeros((nb, 6)), np.zeros((nb, 6))
     rnea_k(cm, cs, p, c, vb, abase, vm, am, fext, fpt, tau, wrench, acc)
     if bodies is None:
@@ -254,11 +260,7 @@ def forward_dynamics(model: Model, q, qd, Q, forces=None) -> np.ndarray:
     if Q.shape != (3 + n,):
         raise ValueError(f"Q: must have length 3 + n_joints = {3 + n}, got shape {Q.shape}")
     _, cs, p, c = _frames(model, q)
-    fext, fpt = np.zeros((nb, 2)), np.zeros((nb, 2))
-    for body, point, force in forces or ():
-        i = model.body_index(body)
-        fext[i] += force
-        fpt[i] = point
+    fext, fpt = _point_forces(model, forces)
     k = 3 + n
     out, M = np.zeros(k), np.zeros((k, k))
     scratch = (np.zeros((nb, 2)), np.zeros(3), np.zeros(n), np.zeros(3), np.zeros(n), np.zeros(n))

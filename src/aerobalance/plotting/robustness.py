@@ -30,7 +30,8 @@ def roll_boxes(groups, path=None):
 
 def ranking_figure(rows, path=None):
     """Per condition, the median max |roll| of each configuration in rank order, with its
-    bootstrap interval; hollow markers: not every run completed."""
+    bootstrap interval; hollow markers and the label's share: not every run completed (no marker:
+    none did)."""
     conditions = list(dict.fromkeys(r["condition"] for r in rows))
     fig, axes = panels(len(conditions), "ranking by median max |roll| (bootstrap interval)", sharex=False)
     for ax, condition in zip(axes, conditions):
@@ -44,7 +45,12 @@ def ranking_figure(rows, path=None):
             ax.errorbar(
                 med[~complete], y[~complete], xerr=err[:, ~complete], fmt="o", mfc="none", color="C3", capsize=3
             )
-        ax.set_yticks(y, [f"{r['rank']}. {r['configuration']}" for r in ranked], fontsize=8)
+        labels = [
+            f"{r['rank']}. {r['configuration']}"
+            + ("" if r["completed_share"] == 1.0 else f" ({100 * r['completed_share']:.0f} % completed)")
+            for r in ranked
+        ]
+        ax.set_yticks(y, labels, fontsize=8)
         ax.invert_yaxis()
         ax.set_xscale("log")
         ax.set_xlabel("median max |roll| (deg), log")
